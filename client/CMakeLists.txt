@@ -1,0 +1,1 @@
+# graspctl, the command-line client.

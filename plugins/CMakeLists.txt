@@ -1,0 +1,1 @@
+# Plugins: one folder per shared library (grasp styles, controllers).
