@@ -8,9 +8,8 @@
 // radius^2 = -z^2 / (e_inf _| z)^2, carrier plane z ^ e_inf.
 #pragma once
 
-#include <array>
-
 #include <Eigen/Core>
+#include <array>
 
 #include "server/cga/multivector.h"
 #include "server/cga/plane.h"
@@ -25,18 +24,21 @@ class Circle {
   // x1 ^ x2 ^ x3 (eq. 10): the outer product in the null basis is the 3 x 3 minors of the
   // points' coefficient rows, since the outer product does not see the metric.
   static constexpr Circle Through(const Point& a, const Point& b, const Point& c) {
-    const double p[3][5] = {{a.x(), a.y(), a.z(), a.inf(), a.weight()},
-                            {b.x(), b.y(), b.z(), b.inf(), b.weight()},
-                            {c.x(), c.y(), c.z(), c.inf(), c.weight()}};
-    // 2 x 2 minors of rows a, b over the index pairs, then expand along row c.
-    auto m2 = [&p](int i, int j) { return p[0][i] * p[1][j] - p[0][j] * p[1][i]; };
-    auto m3 = [&p, &m2](int i, int j, int k) {
-      return m2(i, j) * p[2][k] - m2(i, k) * p[2][j] + m2(j, k) * p[2][i];
-    };
-    // index: 0 e1, 1 e2, 2 e3, 3 e_inf, 4 e_o
+    const detail::NullVector& u = a.null_vector();
+    const detail::NullVector& v = b.null_vector();
+    const detail::NullVector& w = c.null_vector();
+    // 2 x 2 minors of rows a, b (columns e1 e2 e3 e_inf e_o), then expand along row c.
+    const double m12 = u.x * v.y - u.y * v.x, m13 = u.x * v.z - u.z * v.x;
+    const double m23 = u.y * v.z - u.z * v.y, m1i = u.x * v.inf - u.inf * v.x;
+    const double m2i = u.y * v.inf - u.inf * v.y, m3i = u.z * v.inf - u.inf * v.z;
+    const double m1o = u.x * v.o - u.o * v.x, m2o = u.y * v.o - u.o * v.y;
+    const double m3o = u.z * v.o - u.o * v.z, mio = u.inf * v.o - u.o * v.inf;
     Circle z;
-    z.c_ = {m3(0, 1, 2), m3(0, 1, 3), m3(0, 2, 3), m3(1, 2, 3), m3(0, 1, 4),
-            m3(0, 2, 4), m3(1, 2, 4), m3(0, 3, 4), m3(1, 3, 4), m3(2, 3, 4)};
+    z.c_ = {m12 * w.z - m13 * w.y + m23 * w.x,   m12 * w.inf - m1i * w.y + m2i * w.x,
+            m13 * w.inf - m1i * w.z + m3i * w.x, m23 * w.inf - m2i * w.z + m3i * w.y,
+            m12 * w.o - m1o * w.y + m2o * w.x,   m13 * w.o - m1o * w.z + m3o * w.x,
+            m23 * w.o - m2o * w.z + m3o * w.y,   m1i * w.o - m1o * w.inf + mio * w.x,
+            m2i * w.o - m2o * w.inf + mio * w.y, m3i * w.o - m3o * w.inf + mio * w.z};
     return z;
   }
   // The circle where two spheres meet: the dual of the IPNS bivector s1 ^ s2, z* = (s1^s2) I_c.

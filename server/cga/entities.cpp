@@ -25,24 +25,27 @@ struct NullBlade {
 };
 
 // Null-basis blade orders of the entities (documented in their headers).
-constexpr NullBlade kVectorBlades[5] = {{1, NullPart::kNone}, {2, NullPart::kNone},
-                                        {4, NullPart::kNone}, {0, NullPart::kInf},
+constexpr NullBlade kVectorBlades[5] = {{1, NullPart::kNone},
+                                        {2, NullPart::kNone},
+                                        {4, NullPart::kNone},
+                                        {0, NullPart::kInf},
                                         {0, NullPart::kOrigin}};
-constexpr NullBlade kBivectorBlades[10] = {
-    {3, NullPart::kNone},   {5, NullPart::kNone},   {6, NullPart::kNone},
-    {1, NullPart::kInf},    {2, NullPart::kInf},    {4, NullPart::kInf},
-    {1, NullPart::kOrigin}, {2, NullPart::kOrigin}, {4, NullPart::kOrigin},
-    {0, NullPart::kInfOrigin}};
-constexpr NullBlade kTrivectorBlades[10] = {
-    {7, NullPart::kNone},   {3, NullPart::kInf},       {5, NullPart::kInf},
-    {6, NullPart::kInf},    {3, NullPart::kOrigin},    {5, NullPart::kOrigin},
-    {6, NullPart::kOrigin}, {1, NullPart::kInfOrigin}, {2, NullPart::kInfOrigin},
-    {4, NullPart::kInfOrigin}};
+constexpr NullBlade kBivectorBlades[10] = {{3, NullPart::kNone},   {5, NullPart::kNone},
+                                           {6, NullPart::kNone},   {1, NullPart::kInf},
+                                           {2, NullPart::kInf},    {4, NullPart::kInf},
+                                           {1, NullPart::kOrigin}, {2, NullPart::kOrigin},
+                                           {4, NullPart::kOrigin}, {0, NullPart::kInfOrigin}};
+constexpr NullBlade kTrivectorBlades[10] = {{7, NullPart::kNone},      {3, NullPart::kInf},
+                                            {5, NullPart::kInf},       {6, NullPart::kInf},
+                                            {3, NullPart::kOrigin},    {5, NullPart::kOrigin},
+                                            {6, NullPart::kOrigin},    {1, NullPart::kInfOrigin},
+                                            {2, NullPart::kInfOrigin}, {4, NullPart::kInfOrigin}};
 
 template <std::size_t N>
 Multivector Assemble(const NullBlade (&blades)[N], const double* c) {
   Multivector m;
-  for (std::size_t i = 0; i < N; ++i) detail::AddNullBlade(m, blades[i].euclidean, blades[i].part, c[i]);
+  for (std::size_t i = 0; i < N; ++i)
+    detail::AddNullBlade(m, blades[i].euclidean, blades[i].part, c[i]);
   return m;
 }
 
@@ -54,12 +57,14 @@ void Extract(const Multivector& m, const NullBlade (&blades)[N], double* c, doub
     c[i] = detail::NullCoefficient(m, blades[i].euclidean, blades[i].part);
   const Multivector rest = m - Assemble(blades, c);
   const double scale = std::fmax(1.0, m.MaxAbs());
-  GRASPD_CHECK_ARG(rest.MaxAbs() <= tolerance * scale,
-                   std::string(what) + ": multivector has parts outside its blades: " +
-                       rest.ToString());
+  GRASPD_CHECK_ARG(
+      rest.MaxAbs() <= tolerance * scale,
+      std::string(what) + ": multivector has parts outside its blades: " + rest.ToString());
 }
 
-bool AllFinite(const Eigen::Vector3d& v) { return v.allFinite(); }
+bool AllFinite(const Eigen::Vector3d& v) {
+  return v.allFinite();
+}
 
 Multivector VectorMultivector(const detail::NullVector& v) {
   const double c[5] = {v.x, v.y, v.z, v.inf, v.o};
@@ -86,7 +91,9 @@ Point Point::FromMultivector(const Multivector& m, double tolerance) {
   return Point(v);
 }
 
-Multivector Point::ToMultivector() const { return VectorMultivector(v_); }
+Multivector Point::ToMultivector() const {
+  return VectorMultivector(v_);
+}
 
 // ---- Sphere ---------------------------------------------------------------------------------
 
@@ -99,8 +106,8 @@ Sphere Sphere::FromCenterRadius(const Eigen::Vector3d& center, double radius) {
 }
 
 Sphere Sphere::Through(const Point& a, const Point& b, const Point& c, const Point& d) {
-  const Multivector direct = a.ToMultivector() ^ b.ToMultivector() ^ c.ToMultivector() ^
-                             d.ToMultivector();
+  const Multivector direct =
+      a.ToMultivector() ^ b.ToMultivector() ^ c.ToMultivector() ^ d.ToMultivector();
   detail::NullVector v = ExtractVector(direct.Undual(), 1e-9, "Sphere::Through");
   const double scale = std::fmax(1e-300, direct.MaxAbs());
   GRASPD_CHECK_ARG(std::fabs(v.o) > 1e-12 * scale,
@@ -113,10 +120,14 @@ Sphere Sphere::FromMultivector(const Multivector& m, double tolerance) {
   return Sphere(ExtractVector(m, tolerance, "Sphere"));
 }
 
-Eigen::Vector3d Sphere::Center() const { return Eigen::Vector3d(v_.x, v_.y, v_.z) / v_.o; }
+Eigen::Vector3d Sphere::Center() const {
+  return Eigen::Vector3d(v_.x, v_.y, v_.z) / v_.o;
+}
 
 // s.s / (s.e_inf)^2 with s.e_inf = -o: for weight 1, |c|^2 - 2 inf = rho^2.
-double Sphere::Radius2() const { return detail::Inner(v_, v_) / (v_.o * v_.o); }
+double Sphere::Radius2() const {
+  return detail::Inner(v_, v_) / (v_.o * v_.o);
+}
 
 double Sphere::Radius() const {
   const double r2 = Radius2();
@@ -128,7 +139,9 @@ double Sphere::Inner(const Point& x) const {
   return detail::Inner(x.null_vector(), v_) / (x.weight() * v_.o);
 }
 
-Multivector Sphere::ToMultivector() const { return VectorMultivector(v_); }
+Multivector Sphere::ToMultivector() const {
+  return VectorMultivector(v_);
+}
 
 // ---- Plane ----------------------------------------------------------------------------------
 
@@ -157,7 +170,9 @@ Plane Plane::FromMultivector(const Multivector& m, double tolerance) {
   return Plane(v.x, v.y, v.z, v.inf);
 }
 
-Multivector Plane::ToMultivector() const { return VectorMultivector(null_vector()); }
+Multivector Plane::ToMultivector() const {
+  return VectorMultivector(null_vector());
+}
 
 Point Reflect(const Plane& plane, const Point& x) {
   return Point::FromMultivector(Reflect(plane, x.ToMultivector(), 1));
@@ -193,9 +208,9 @@ Line Line::FromMultivector(const Multivector& m, double tolerance) {
   Extract(m, kBivectorBlades, c, tolerance, "Line");
   const double scale = std::fmax(1.0, m.MaxAbs());
   for (int i = 6; i < 10; ++i) {
-    GRASPD_CHECK_ARG(std::fabs(c[i]) <= tolerance * scale,
-                     "Line: e_o parts must be zero (that is a point pair or circle): " +
-                         m.ToString());
+    GRASPD_CHECK_ARG(
+        std::fabs(c[i]) <= tolerance * scale,
+        "Line: e_o parts must be zero (that is a point pair or circle): " + m.ToString());
   }
   return FromCoefficients(c[0], c[1], c[2], c[3], c[4], c[5]);
 }
@@ -233,7 +248,9 @@ PointPair PointPair::FromMultivector(const Multivector& m, double tolerance) {
   return pp;
 }
 
-Multivector PointPair::ToMultivector() const { return Assemble(kBivectorBlades, c_.data()); }
+Multivector PointPair::ToMultivector() const {
+  return Assemble(kBivectorBlades, c_.data());
+}
 
 std::pair<Eigen::Vector3d, Eigen::Vector3d> PointPair::Points() const {
   const Multivector p = ToMultivector();
@@ -241,10 +258,11 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> PointPair::Points() const {
   if (!(square > 0.0)) throw std::domain_error("PointPair::Points: imaginary or degenerate pair");
   const Multivector contracted = LeftContraction(basis::kEInf, p);
   const double root = std::sqrt(square);
-  auto point_of = [&](double sign) {
+  auto point_of = [&](double sign) -> Eigen::Vector3d {
     const Multivector x = (p + Multivector::Scalar(sign * root)) * contracted;
     const double weight = detail::NullCoefficient(x, 0, detail::NullPart::kOrigin);
-    if (std::fabs(weight) <= 1e-300) throw std::domain_error("PointPair::Points: point at infinity");
+    if (std::fabs(weight) <= 1e-300)
+      throw std::domain_error("PointPair::Points: point at infinity");
     return Eigen::Vector3d(x[1], x[2], x[4]) / weight;
   };
   return {point_of(-1.0), point_of(+1.0)};
@@ -262,7 +280,9 @@ Circle Circle::FromMultivector(const Multivector& m, double tolerance) {
   return z;
 }
 
-Multivector Circle::ToMultivector() const { return Assemble(kTrivectorBlades, c_.data()); }
+Multivector Circle::ToMultivector() const {
+  return Assemble(kTrivectorBlades, c_.data());
+}
 
 Eigen::Vector3d Circle::Center() const {
   const Multivector z = ToMultivector();
@@ -276,7 +296,8 @@ double Circle::Radius2() const {
   const Multivector z = ToMultivector();
   const Multivector contracted = LeftContraction(basis::kEInf, z);
   const double denominator = (contracted * contracted)[0];
-  if (std::fabs(denominator) <= 1e-300) throw std::domain_error("Circle::Radius2: circle is a line");
+  if (std::fabs(denominator) <= 1e-300)
+    throw std::domain_error("Circle::Radius2: circle is a line");
   return -(z * z)[0] / denominator;
 }
 
@@ -293,6 +314,8 @@ Plane Circle::CarrierPlane() const {
   return Plane::FromNormalDistance(unscaled.Normal() / n, unscaled.Distance() / n);
 }
 
-Eigen::Vector3d Circle::Normal() const { return CarrierPlane().Normal().normalized(); }
+Eigen::Vector3d Circle::Normal() const {
+  return CarrierPlane().Normal().normalized();
+}
 
 }  // namespace graspd::cga

@@ -10,7 +10,7 @@
 // such a bivector is a motor. IsLine() tells a true line (d.m = 0) from a screw.
 #pragma once
 
-#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "server/cga/detail/even3.h"
 #include "server/cga/multivector.h"
@@ -22,8 +22,8 @@ class Line {
  public:
   // The zero bivector (not a line).
   constexpr Line() = default;
-  static constexpr Line FromCoefficients(double e12, double e13, double e23, double e1i,
-                                         double e2i, double e3i) {
+  static constexpr Line FromCoefficients(double e12, double e13, double e23, double e1i, double e2i,
+                                         double e3i) {
     Line l;
     l.euclidean_ = {0.0, e12, e13, e23};
     l.e1i_ = e1i;

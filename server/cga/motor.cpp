@@ -53,9 +53,13 @@ Eigen::Quaterniond Rotor::ToQuaternion() const {
   return Eigen::Quaterniond(r_.s, -r_.e23, r_.e13, -r_.e12);
 }
 
-Eigen::Matrix3d Rotor::ToRotationMatrix() const { return ToQuaternion().toRotationMatrix(); }
+Eigen::Matrix3d Rotor::ToRotationMatrix() const {
+  return ToQuaternion().toRotationMatrix();
+}
 
-Multivector Rotor::ToMultivector() const { return Motor(*this).ToMultivector(); }
+Multivector Rotor::ToMultivector() const {
+  return Motor(*this).ToMultivector();
+}
 
 Motor Motor::Rotation(const Line& axis, double angle) {
   GRASPD_CHECK_ARG(std::isfinite(angle), "Motor::Rotation: angle must be finite");
@@ -68,13 +72,14 @@ Motor Motor::Rotation(const Line& axis, double angle) {
 Motor Motor::FromRotationTranslation(const Eigen::Matrix3d& R_AB, const Eigen::Vector3d& p_AB) {
   GRASPD_CHECK_ARG(R_AB.allFinite() && p_AB.allFinite(),
                    "Motor: rotation and translation must be finite");
-  GRASPD_CHECK_ARG((R_AB * R_AB.transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() <
-                           1e-9 &&
-                       R_AB.determinant() > 0.0,
-                   "Motor: matrix is not a rotation (R R^T != I or det <= 0)");
+  GRASPD_CHECK_ARG(
+      (R_AB * R_AB.transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-9 &&
+          R_AB.determinant() > 0.0,
+      "Motor: matrix is not a rotation (R R^T != I or det <= 0)");
   const Even3 r = Rotor::FromQuaternion(Eigen::Quaterniond(R_AB)).even();
   // M = T R with T = 1 - t e_inf / 2: eps P = -t R e_inf / 2, i.e. P = (e123 t) R / 2.
-  const Even3 p = detail::Scale(detail::Mul(detail::DualOfVector(p_AB.x(), p_AB.y(), p_AB.z()), r), 0.5);
+  const Even3 p =
+      detail::Scale(detail::Mul(detail::DualOfVector(p_AB.x(), p_AB.y(), p_AB.z()), r), 0.5);
   return Motor(r, p);
 }
 
@@ -150,7 +155,9 @@ Multivector Motor::ToMultivector() const {
   return m;
 }
 
-Eigen::Matrix3d Motor::RotationMatrix() const { return Rotor::FromEven(r_).ToRotationMatrix(); }
+Eigen::Matrix3d Motor::RotationMatrix() const {
+  return Rotor::FromEven(r_).ToRotationMatrix();
+}
 
 Eigen::Isometry3d Motor::ToIsometry() const {
   Eigen::Isometry3d x = Eigen::Isometry3d::Identity();

@@ -17,9 +17,8 @@
 //    inverse for rotation angles below 2 pi (B's Euclidean norm below pi).
 #pragma once
 
-#include <array>
-
 #include <Eigen/Geometry>
+#include <array>
 
 #include "server/cga/circle.h"
 #include "server/cga/detail/even3.h"
@@ -78,10 +77,10 @@ class Rotor {
 
 class Motor {
  public:
-  constexpr Motor() = default;  // identity
+  constexpr Motor() = default;          // identity
   constexpr Motor(const Translator& t)  // NOLINT(google-explicit-constructor): T is a motor
-      : p_(detail::EvenOfInfinityPart({t.coefficients()[0], t.coefficients()[1],
-                                       t.coefficients()[2], 0.0})) {}
+      : p_(detail::EvenOfInfinityPart(
+            {t.coefficients()[0], t.coefficients()[1], t.coefficients()[2], 0.0})) {}
   constexpr Motor(const Rotor& r) : r_(r.even()) {}  // NOLINT(google-explicit-constructor)
 
   // From the 8 blade coefficients {1, e12, e13, e23, e1inf, e2inf, e3inf, e123inf}; no check.
@@ -131,16 +130,15 @@ class Motor {
 
   // M x ~M for each entity.
   constexpr Point operator()(const Point& x) const {
-    return Point::FromNullVector(detail::ApplyRigid(r_, detail::MotorTranslation(r_, p_),
-                                                    x.null_vector()));
+    return Point::FromNullVector(detail::ApplyRigidToPoint(r_, p_, x.null_vector()));
   }
   Sphere operator()(const Sphere& s) const {
-    return Sphere::FromNullVector(detail::ApplyRigid(r_, detail::MotorTranslation(r_, p_),
-                                                     s.null_vector()));
+    return Sphere::FromNullVector(
+        detail::ApplyRigid(r_, detail::MotorTranslation(r_, p_), s.null_vector()));
   }
   Plane operator()(const Plane& pi) const {
-    return Plane::FromNullVector(detail::ApplyRigid(r_, detail::MotorTranslation(r_, p_),
-                                                    pi.null_vector()));
+    return Plane::FromNullVector(
+        detail::ApplyRigid(r_, detail::MotorTranslation(r_, p_), pi.null_vector()));
   }
   // (R + eps P)(B + eps Q)(~R + eps ~P) = R B ~R + eps (R Q ~R + P B ~R + R B ~P).
   constexpr Line operator()(const Line& l) const {

@@ -22,7 +22,8 @@ Multivector Apply(ProductKind kind, const Multivector& a, const Multivector& b) 
 template <typename SignOfGrade>
 Multivector ScaleByGrade(const Multivector& a, SignOfGrade sign_of_grade) {
   Multivector out;
-  for (unsigned i = 0; i < Multivector::kSize; ++i) out[i] = sign_of_grade(detail::Grade(i)) * a[i];
+  for (unsigned i = 0; i < Multivector::kSize; ++i)
+    out[i] = sign_of_grade(detail::Grade(i)) * a[i];
   return out;
 }
 
@@ -34,8 +35,12 @@ Multivector operator*(const Multivector& a, const Multivector& b) {
 Multivector operator^(const Multivector& a, const Multivector& b) {
   return Apply(ProductKind::kOuter, a, b);
 }
-Multivector GeometricProduct(const Multivector& a, const Multivector& b) { return a * b; }
-Multivector OuterProduct(const Multivector& a, const Multivector& b) { return a ^ b; }
+Multivector GeometricProduct(const Multivector& a, const Multivector& b) {
+  return a * b;
+}
+Multivector OuterProduct(const Multivector& a, const Multivector& b) {
+  return a ^ b;
+}
 Multivector LeftContraction(const Multivector& a, const Multivector& b) {
   return Apply(ProductKind::kLeftContraction, a, b);
 }
@@ -44,19 +49,23 @@ Multivector RightContraction(const Multivector& a, const Multivector& b) {
 }
 double ScalarProduct(const Multivector& a, const Multivector& b) {
   double sum = 0.0;
-  for (unsigned i = 0; i < Multivector::kSize; ++i) sum += detail::ProductSign(i, i) * a[i] * b[i];
+  for (unsigned i = 0; i < Multivector::kSize; ++i)
+    sum += detail::ProductSign(i, i) * a[i] * b[i];
   return sum;
 }
 Multivector Regressive(const Multivector& a, const Multivector& b) {
   return (a.Undual() ^ b.Undual()).Dual();
 }
 
-Multivector Multivector::Reverse() const { return ScaleByGrade(*this, detail::ReverseSign); }
+Multivector Multivector::Reverse() const {
+  return ScaleByGrade(*this, detail::ReverseSign);
+}
 Multivector Multivector::GradeInvolution() const {
   return ScaleByGrade(*this, detail::InvolutionSign);
 }
 Multivector Multivector::CliffordConjugate() const {
-  return ScaleByGrade(*this, [](int g) { return detail::ReverseSign(g) * detail::InvolutionSign(g); });
+  return ScaleByGrade(*this,
+                      [](int g) { return detail::ReverseSign(g) * detail::InvolutionSign(g); });
 }
 Multivector Multivector::Grade(int k) const {
   return ScaleByGrade(*this, [k](int g) { return g == k ? 1 : 0; });
@@ -65,18 +74,26 @@ Multivector Multivector::Grade(int k) const {
 // a I_c: e_i e12345 = sign * e_(i ^ 31), a permutation with signs.
 Multivector Multivector::Dual() const {
   Multivector out;
-  for (unsigned i = 0; i < kSize; ++i) out[i ^ 31u] = detail::ProductSign(i, 31u) * c_[i];
+  for (unsigned i = 0; i < kSize; ++i)
+    out[i ^ 31u] = detail::ProductSign(i, 31u) * c_[i];
   return out;
 }
 // I_c^-1 = -I_c because I_c^2 = -1.
-Multivector Multivector::Undual() const { return -Dual(); }
+Multivector Multivector::Undual() const {
+  return -Dual();
+}
 
-double Multivector::Norm2() const { return ScalarProduct(*this, Reverse()); }
-double Multivector::Norm() const { return std::sqrt(std::fabs(Norm2())); }
+double Multivector::Norm2() const {
+  return ScalarProduct(*this, Reverse());
+}
+double Multivector::Norm() const {
+  return std::sqrt(std::fabs(Norm2()));
+}
 
 double Multivector::MaxAbs() const {
   double m = 0.0;
-  for (double v : c_) m = std::fmax(m, std::fabs(v));
+  for (double v : c_)
+    m = std::fmax(m, std::fabs(v));
   return m;
 }
 
@@ -102,8 +119,8 @@ Multivector Multivector::Inverse() const {
   // Column j of the left-multiplication matrix is a * e_j.
   Eigen::Matrix<double, kSize, kSize> left;
   for (unsigned j = 0; j < kSize; ++j) {
-    for (unsigned i = 0; i < kSize; ++i) left(static_cast<int>(i ^ j), static_cast<int>(j)) =
-        detail::ProductSign(i, j) * c_[i];
+    for (unsigned i = 0; i < kSize; ++i)
+      left(static_cast<int>(i ^ j), static_cast<int>(j)) = detail::ProductSign(i, j) * c_[i];
   }
   Eigen::FullPivLU<Eigen::Matrix<double, kSize, kSize>> lu(left);
   // Pivots below 1e-12 of the largest count as zero: such a multivector has no inverse worth
@@ -116,7 +133,8 @@ Multivector Multivector::Inverse() const {
   unit(0) = 1.0;
   const Eigen::Matrix<double, kSize, 1> x = lu.solve(unit);
   Multivector out;
-  for (unsigned i = 0; i < kSize; ++i) out[i] = x(static_cast<int>(i));
+  for (unsigned i = 0; i < kSize; ++i)
+    out[i] = x(static_cast<int>(i));
   return out;
 }
 
@@ -135,7 +153,8 @@ Multivector SeriesExp(const Multivector& a) {
     term = term * x / static_cast<double>(n);
     sum += term;
   }
-  for (int k = 0; k < halvings; ++k) sum = sum * sum;
+  for (int k = 0; k < halvings; ++k)
+    sum = sum * sum;
   return sum;
 }
 
@@ -169,7 +188,8 @@ unsigned ParseBladeName(std::string_view name) {
 Multivector Multivector::FromTerms(
     std::initializer_list<std::pair<std::string_view, double>> terms) {
   Multivector m;
-  for (const auto& [name, value] : terms) m[ParseBladeName(name)] += value;
+  for (const auto& [name, value] : terms)
+    m[ParseBladeName(name)] += value;
   return m;
 }
 

@@ -68,15 +68,18 @@ class Multivector {
 
   // Linear structure.
   constexpr Multivector& operator+=(const Multivector& o) {
-    for (int i = 0; i < kSize; ++i) c_[i] += o.c_[i];
+    for (int i = 0; i < kSize; ++i)
+      c_[i] += o.c_[i];
     return *this;
   }
   constexpr Multivector& operator-=(const Multivector& o) {
-    for (int i = 0; i < kSize; ++i) c_[i] -= o.c_[i];
+    for (int i = 0; i < kSize; ++i)
+      c_[i] -= o.c_[i];
     return *this;
   }
   constexpr Multivector& operator*=(double s) {
-    for (double& v : c_) v *= s;
+    for (double& v : c_)
+      v *= s;
     return *this;
   }
   friend constexpr Multivector operator+(Multivector a, const Multivector& b) { return a += b; }

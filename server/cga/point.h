@@ -23,7 +23,9 @@ class Point {
   static constexpr Point FromEuclidean(double x, double y, double z) {
     return Point(detail::NullVector{x, y, z, 0.5 * (x * x + y * y + z * z), 1.0});
   }
-  static Point FromEuclidean(const Eigen::Vector3d& p) { return FromEuclidean(p.x(), p.y(), p.z()); }
+  static Point FromEuclidean(const Eigen::Vector3d& p) {
+    return FromEuclidean(p.x(), p.y(), p.z());
+  }
   // No check: the caller promises a null vector (e.g. a point scaled by a weight).
   static constexpr Point FromNullVector(const detail::NullVector& v) { return Point(v); }
   // @throws std::invalid_argument if m is not a null vector of non-zero weight (to tolerance,

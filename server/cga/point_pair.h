@@ -6,10 +6,9 @@
 // a sphere) is P I_c; FromMultivector takes either after the caller has chosen.
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <utility>
-
-#include <Eigen/Core>
 
 #include "server/cga/multivector.h"
 #include "server/cga/point.h"

@@ -33,10 +33,9 @@ namespace graspd {
     if (!(condition)) ::graspd::ThrowInvalidArgument(message); \
   } while (false)
 
-#define GRASPD_INVARIANT(condition, message)                                                \
-  do {                                                                                      \
-    if (!(condition))                                                                       \
-      ::graspd::AbortOnBrokenInvariant(#condition, (message), __FILE__, __LINE__);          \
+#define GRASPD_INVARIANT(condition, message)                                                       \
+  do {                                                                                             \
+    if (!(condition)) ::graspd::AbortOnBrokenInvariant(#condition, (message), __FILE__, __LINE__); \
   } while (false)
 
 #ifndef NDEBUG

@@ -13,12 +13,15 @@ namespace graspd::cga::detail {
 inline constexpr int kBladeCount = 32;
 inline constexpr unsigned kNegativeSquareMask = 0b10000;  // e5 squares to -1
 
-constexpr int Grade(unsigned blade) { return std::popcount(blade); }
+constexpr int Grade(unsigned blade) {
+  return std::popcount(blade);
+}
 
 // Number of transpositions needed to bring the factors of a*b into ascending order.
 constexpr int ReorderSwaps(unsigned a, unsigned b) {
   int swaps = 0;
-  for (a >>= 1; a != 0; a >>= 1) swaps += std::popcount(a & b);
+  for (a >>= 1; a != 0; a >>= 1)
+    swaps += std::popcount(a & b);
   return swaps;
 }
 
@@ -30,8 +33,12 @@ constexpr int ProductSign(unsigned a, unsigned b) {
 }
 
 // Signs of the unary involutions on a blade of the given grade.
-constexpr int ReverseSign(int grade) { return ((grade * (grade - 1) / 2) & 1) ? -1 : 1; }
-constexpr int InvolutionSign(int grade) { return (grade & 1) ? -1 : 1; }
+constexpr int ReverseSign(int grade) {
+  return ((grade * (grade - 1) / 2) & 1) ? -1 : 1;
+}
+constexpr int InvolutionSign(int grade) {
+  return (grade & 1) ? -1 : 1;
+}
 
 // Which blade pairs a product keeps. The geometric product keeps all; the others keep a pair
 // by a bitwise rule on the two masks, which is what lets the SIMD kernel split each rule into

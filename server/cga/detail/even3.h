@@ -23,11 +23,15 @@ constexpr Even3 Mul(const Even3& a, const Even3& b) {
           a.s * b.e23 + a.e23 * b.s - a.e12 * b.e13 + a.e13 * b.e12};
 }
 
-constexpr Even3 Reverse(const Even3& a) { return {a.s, -a.e12, -a.e13, -a.e23}; }
+constexpr Even3 Reverse(const Even3& a) {
+  return {a.s, -a.e12, -a.e13, -a.e23};
+}
 constexpr Even3 Add(const Even3& a, const Even3& b) {
   return {a.s + b.s, a.e12 + b.e12, a.e13 + b.e13, a.e23 + b.e23};
 }
-constexpr Even3 Scale(const Even3& a, double k) { return {k * a.s, k * a.e12, k * a.e13, k * a.e23}; }
+constexpr Even3 Scale(const Even3& a, double k) {
+  return {k * a.s, k * a.e12, k * a.e13, k * a.e23};
+}
 constexpr double Norm2(const Even3& a) {
   return a.s * a.s + a.e12 * a.e12 + a.e13 * a.e13 + a.e23 * a.e23;
 }
@@ -38,20 +42,28 @@ constexpr double BivectorDot(const Even3& a, const Even3& b) {
 
 // Euclidean vector v to the bivector e123 v (its dual): e123 e1 = e23, e123 e2 = -e13,
 // e123 e3 = e12.
-constexpr Even3 DualOfVector(double x, double y, double z) { return {0.0, z, -y, x}; }
+constexpr Even3 DualOfVector(double x, double y, double z) {
+  return {0.0, z, -y, x};
+}
 
 // The inverse map, reading the vector v from a pure bivector B = e123 v.
 struct Vec3 {
   double x = 0.0, y = 0.0, z = 0.0;
 };
-constexpr Vec3 VectorOfDual(const Even3& b) { return {b.e23, -b.e13, b.e12}; }
+constexpr Vec3 VectorOfDual(const Even3& b) {
+  return {b.e23, -b.e13, b.e12};
+}
 
 // Blade coefficients of eps P (see the header comment) and back.
 struct InfinityPart {
   double e1i = 0.0, e2i = 0.0, e3i = 0.0, e123i = 0.0;
 };
-constexpr InfinityPart InfinityPartOf(const Even3& p) { return {-p.e23, p.e13, -p.e12, p.s}; }
-constexpr Even3 EvenOfInfinityPart(const InfinityPart& q) { return {q.e123i, -q.e3i, q.e2i, -q.e1i}; }
+constexpr InfinityPart InfinityPartOf(const Even3& p) {
+  return {-p.e23, p.e13, -p.e12, p.s};
+}
+constexpr Even3 EvenOfInfinityPart(const InfinityPart& q) {
+  return {q.e123i, -q.e3i, q.e2i, -q.e1i};
+}
 
 // Rotation of a Euclidean vector by a unit rotor R: R v ~R. The rotor R = cos(a/2) - sin(a/2) n I_e
 // rotates by a about unit n; as a quaternion (w, u) that is w = R.s, u = sin(a/2) n with

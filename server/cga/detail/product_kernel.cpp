@@ -64,7 +64,9 @@ inline Lanes Load(const double* p) {
   return v;
 }
 
-inline void Store(double* p, const Lanes& v) { std::memcpy(p, &v, sizeof v); }
+inline void Store(double* p, const Lanes& v) {
+  std::memcpy(p, &v, sizeof v);
+}
 
 // Group `group` of b with its lanes permuted so that lane l holds b[4*group + (l ^ il)].
 struct PermutedB {
@@ -103,7 +105,8 @@ inline void AccumulateRow(double a_i, const PermutedB& pb, Lanes (&acc)[8]) {
   const Lanes scaled_a = a_i * Load(kLaneFactors.value[static_cast<int>(K)][il][parity]);
   [&]<int... M>(std::integer_sequence<int, M...>) {
     (AccumulateGroup<K, I, M>(scaled_a, pb, acc), ...);
-  }(std::make_integer_sequence<int, 8>{});
+  }
+  (std::make_integer_sequence<int, 8>{});
 }
 
 template <ProductKind K>
@@ -113,28 +116,49 @@ inline void UnrolledProduct(const double* a, const double* b, double* out) {
   Lanes acc[8] = {};
   [&]<int... I>(std::integer_sequence<int, I...>) {
     (AccumulateRow<K, I>(a[I], pb, acc), ...);
-  }(std::make_integer_sequence<int, kBladeCount>{});
-  for (int group = 0; group < 8; ++group) Store(out + 4 * group, acc[group]);
+  }
+  (std::make_integer_sequence<int, kBladeCount>{});
+  for (int group = 0; group < 8; ++group)
+    Store(out + 4 * group, acc[group]);
 }
 
-// One clone per instruction set; `flatten` pulls the templates into each clone so that the
-// AVX2 clone really is AVX2 code throughout.
-#define GRASPD_PRODUCT_CLONES __attribute__((target_clones("arch=haswell", "default"), flatten))
+// Each product is compiled twice: for AVX2 + FMA and for baseline x86-64. `flatten` pulls the
+// templates into each copy so that the AVX2 copy really is AVX2 code throughout. The copy is
+// picked once, by CPU feature (not by CPU model, which is what target_clones("arch=...")
+// dispatches on and which sends AMD processors to the baseline copy).
+using KernelFn = void (*)(const double*, const double*, double*);
 
-GRASPD_PRODUCT_CLONES void GeometricKernel(const double* a, const double* b, double* out) {
-  UnrolledProduct<ProductKind::kGeometric>(a, b, out);
-}
-GRASPD_PRODUCT_CLONES void OuterKernel(const double* a, const double* b, double* out) {
-  UnrolledProduct<ProductKind::kOuter>(a, b, out);
-}
-GRASPD_PRODUCT_CLONES void LeftContractionKernel(const double* a, const double* b, double* out) {
-  UnrolledProduct<ProductKind::kLeftContraction>(a, b, out);
-}
-GRASPD_PRODUCT_CLONES void RightContractionKernel(const double* a, const double* b, double* out) {
-  UnrolledProduct<ProductKind::kRightContraction>(a, b, out);
+#define GRASPD_DEFINE_KERNEL(name, kind)                                                         \
+  __attribute__((target("avx2,fma"), flatten)) void name##Avx2(const double* a, const double* b, \
+                                                               double* out) {                    \
+    UnrolledProduct<kind>(a, b, out);                                                            \
+  }                                                                                              \
+  __attribute__((flatten)) void name##Baseline(const double* a, const double* b, double* out) {  \
+    UnrolledProduct<kind>(a, b, out);                                                            \
+  }
+
+GRASPD_DEFINE_KERNEL(Geometric, ProductKind::kGeometric)
+GRASPD_DEFINE_KERNEL(Outer, ProductKind::kOuter)
+GRASPD_DEFINE_KERNEL(LeftContraction, ProductKind::kLeftContraction)
+GRASPD_DEFINE_KERNEL(RightContraction, ProductKind::kRightContraction)
+#undef GRASPD_DEFINE_KERNEL
+
+struct KernelTable {
+  KernelFn geometric, outer, left_contraction, right_contraction;
+};
+
+KernelTable ChooseKernels() {
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
+    return {GeometricAvx2, OuterAvx2, LeftContractionAvx2, RightContractionAvx2};
+  }
+  return {GeometricBaseline, OuterBaseline, LeftContractionBaseline, RightContractionBaseline};
 }
 
-#undef GRASPD_PRODUCT_CLONES
+const KernelTable& Kernels() {
+  static const KernelTable table = ChooseKernels();
+  return table;
+}
 
 struct NaiveTable {
   signed char sign[kKinds][kBladeCount][kBladeCount];
@@ -157,20 +181,21 @@ constexpr NaiveTable kNaiveTable = MakeNaiveTable();
 void Product(ProductKind kind, const double* a, const double* b, double* out) {
   switch (kind) {
     case ProductKind::kGeometric:
-      GeometricKernel(a, b, out);
+      Kernels().geometric(a, b, out);
       return;
     case ProductKind::kOuter:
-      OuterKernel(a, b, out);
+      Kernels().outer(a, b, out);
       return;
     case ProductKind::kLeftContraction:
-      LeftContractionKernel(a, b, out);
+      Kernels().left_contraction(a, b, out);
       return;
     case ProductKind::kRightContraction:
-      RightContractionKernel(a, b, out);
+      Kernels().right_contraction(a, b, out);
       return;
     case ProductKind::kScalar: {
       double sum = 0.0;
-      for (unsigned i = 0; i < kBladeCount; ++i) sum += ProductSign(i, i) * a[i] * b[i];
+      for (unsigned i = 0; i < kBladeCount; ++i)
+        sum += ProductSign(i, i) * a[i] * b[i];
       std::memset(out, 0, kBladeCount * sizeof(double));
       out[0] = sum;
       return;

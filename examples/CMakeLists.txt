@@ -1,0 +1,2 @@
+# Example programs the README runs.
+add_subdirectory(cga_tour)

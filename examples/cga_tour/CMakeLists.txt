@@ -1,0 +1,1 @@
+graspd_executable(graspd_cga_tour SOURCES cga_tour.cpp DEPS graspd_cga)
