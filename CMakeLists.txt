@@ -14,6 +14,9 @@ option(GRASPD_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(GRASPD_BUILD_BENCH "Build the Google Benchmark suites" ON)
 option(GRASPD_WERROR "Treat warnings in graspd's own code as errors" ON)
 set(GRASPD_SANITIZERS "" CACHE STRING "Semicolon list of -fsanitize= values, e.g. address;undefined")
+# Target ISA. x86-64-v3 (AVX2 + FMA) is where the CGA kernels meet their speed targets; every
+# executable checks the CPU at start (server/common/cpu_guard.cpp). Empty = compiler default.
+set(GRASPD_MARCH "x86-64-v3" CACHE STRING "-march= for graspd's own code (empty: compiler default)")
 
 find_program(GRASPD_CCACHE ccache)
 if(GRASPD_CCACHE)

@@ -23,6 +23,18 @@ if(GRASPD_SANITIZERS)
   target_link_options(graspd_sanitizers INTERFACE -fsanitize=${_graspd_san})
 endif()
 
+if(GRASPD_MARCH)
+  target_compile_options(graspd_warnings INTERFACE -march=${GRASPD_MARCH})
+endif()
+
+# The CPU check linked into every executable: compiled for baseline x86-64 so that it can run,
+# and say what is missing, on any x86-64 processor.
+add_library(graspd_cpu_guard OBJECT ${PROJECT_SOURCE_DIR}/server/common/cpu_guard.cpp)
+target_compile_options(graspd_cpu_guard PRIVATE -march=x86-64)
+if(GRASPD_MARCH MATCHES "^x86-64-v[34]$|^native$")
+  target_compile_definitions(graspd_cpu_guard PRIVATE GRASPD_REQUIRE_AVX2_FMA)
+endif()
+
 # graspd_library(NAME SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
 # A static library whose headers are included as "server/<part>/<file>.h" from the repo root.
 function(graspd_library name)
@@ -36,7 +48,7 @@ endfunction()
 # graspd_executable(NAME SOURCES ... [DEPS ...])
 function(graspd_executable name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
-  add_executable(${name} ${ARG_SOURCES})
+  add_executable(${name} ${ARG_SOURCES} $<TARGET_OBJECTS:graspd_cpu_guard>)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} graspd_warnings graspd_sanitizers)
 endfunction()
@@ -46,7 +58,7 @@ endfunction()
 # part (the folder under tests/) plus any extra LABELS (e.g. oracle).
 function(graspd_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
-  add_executable(${name} ${ARG_SOURCES})
+  add_executable(${name} ${ARG_SOURCES} $<TARGET_OBJECTS:graspd_cpu_guard>)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main
                         nlohmann_json::nlohmann_json graspd_warnings graspd_sanitizers)
@@ -63,7 +75,7 @@ endfunction()
 # bench_smoke) so benchmarks cannot rot, but never judges its timings.
 function(graspd_benchmark name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
-  add_executable(${name} ${ARG_SOURCES})
+  add_executable(${name} ${ARG_SOURCES} $<TARGET_OBJECTS:graspd_cpu_guard>)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark graspd_warnings
                         graspd_sanitizers)

@@ -40,16 +40,17 @@ constexpr NullVector ApplyRigid(const Even3& r, const Vec3& t, const NullVector&
 // null vector follows from the rest: inf' = |x'|^2 / (2 o).
 constexpr NullVector ApplyRigidToPoint(const Even3& r, const Even3& p, const NullVector& x) {
   const double s = r.s, a12 = r.e12, a13 = r.e13, a23 = r.e23;
-  // V = R x: vector part and e123 part.
+  // W = R x - 2 o e123 P (vector part and e123 part). Sums are paired so that the additions
+  // form a tree: shorter dependency chains let consecutive sandwiches overlap.
   const double two_o = 2.0 * x.o;
-  const double w1 = s * x.x + a12 * x.y + a13 * x.z + two_o * p.e23;
-  const double w2 = s * x.y - a12 * x.x + a23 * x.z - two_o * p.e13;
-  const double w3 = s * x.z - a13 * x.x - a23 * x.y + two_o * p.e12;
-  const double w123 = a12 * x.z - a13 * x.y + a23 * x.x - two_o * p.s;
+  const double w1 = (s * x.x + a12 * x.y) + (a13 * x.z + two_o * p.e23);
+  const double w2 = (s * x.y - a12 * x.x) + (a23 * x.z - two_o * p.e13);
+  const double w3 = (s * x.z - a13 * x.x) + (two_o * p.e12 - a23 * x.y);
+  const double w123 = (a12 * x.z - a13 * x.y) + (a23 * x.x - two_o * p.s);
   // Vector part of W ~R.
-  const double y1 = s * w1 + a12 * w2 + a13 * w3 + a23 * w123;
-  const double y2 = s * w2 - a12 * w1 + a23 * w3 - a13 * w123;
-  const double y3 = s * w3 - a13 * w1 - a23 * w2 + a12 * w123;
+  const double y1 = (s * w1 + a12 * w2) + (a13 * w3 + a23 * w123);
+  const double y2 = (s * w2 - a12 * w1) + (a23 * w3 - a13 * w123);
+  const double y3 = (s * w3 - a13 * w1) + (a12 * w123 - a23 * w2);
   const double norm2 = y1 * y1 + y2 * y2 + y3 * y3;
   // Points made by FromEuclidean have weight 1: skip the division there.
   const double inf = x.o == 1.0 ? 0.5 * norm2 : 0.5 * norm2 / x.o;
