@@ -39,6 +39,21 @@ TEST(Multivector, KernelMatchesNaiveLoopForEveryProduct) {
   }
 }
 
+// The portable copy of the kernel (what CPUs without AVX2 run) agrees with the naive loop too.
+TEST(Multivector, PortableKernelMatchesNaiveLoop) {
+  testing::RandomEntities random(8);
+  for (int trial = 0; trial < 50; ++trial) {
+    const Multivector a = random.General(), b = random.General();
+    for (ProductKind kind : {ProductKind::kGeometric, ProductKind::kOuter,
+                             ProductKind::kLeftContraction, ProductKind::kRightContraction}) {
+      Multivector portable;
+      detail::PortableProduct(kind, a.data(), b.data(), portable.data());
+      EXPECT_TRUE(portable.IsNearlyEqualTo(Naive(kind, a, b), kRoundoff))
+          << "kind " << static_cast<int>(kind);
+    }
+  }
+}
+
 // Each basis vector squares to its metric signature; e_inf and e_o are null with e_inf.e_o = -1.
 TEST(Multivector, MetricOfTheConformalBasis) {
   EXPECT_EQ(kE1 * kE1, kOne);

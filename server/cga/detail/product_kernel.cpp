@@ -203,6 +203,26 @@ void Product(ProductKind kind, const double* a, const double* b, double* out) {
   }
 }
 
+void PortableProduct(ProductKind kind, const double* a, const double* b, double* out) {
+  switch (kind) {
+    case ProductKind::kGeometric:
+      GeometricBaseline(a, b, out);
+      return;
+    case ProductKind::kOuter:
+      OuterBaseline(a, b, out);
+      return;
+    case ProductKind::kLeftContraction:
+      LeftContractionBaseline(a, b, out);
+      return;
+    case ProductKind::kRightContraction:
+      RightContractionBaseline(a, b, out);
+      return;
+    case ProductKind::kScalar:
+      Product(kind, a, b, out);
+      return;
+  }
+}
+
 void NaiveProduct(ProductKind kind, const double* a, const double* b, double* out) {
   const auto& sign = kNaiveTable.sign[static_cast<int>(kind)];
   double result[kBladeCount] = {};

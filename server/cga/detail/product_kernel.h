@@ -13,6 +13,10 @@ namespace graspd::cga::detail {
 // out = a (kind) b. `out` must not alias `a` or `b`. All three point to 32 doubles.
 void Product(ProductKind kind, const double* a, const double* b, double* out);
 
+// The same products computed by the portable (non-AVX2) copy of the kernel, whichever copy
+// Product() uses on this CPU: lets tests check the copy that older CPUs run.
+void PortableProduct(ProductKind kind, const double* a, const double* b, double* out);
+
 // The same products by a plain loop over all 32 x 32 blade pairs with a sign table: the
 // in-run baseline for benchmarks and an independent check in tests.
 void NaiveProduct(ProductKind kind, const double* a, const double* b, double* out);
