@@ -65,9 +65,14 @@ function(graspd_test name)
   target_compile_definitions(${name} PRIVATE GRASPD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   get_filename_component(_part "${CMAKE_CURRENT_SOURCE_DIR}" NAME)
   gtest_discover_tests(${name}
-    PROPERTIES LABELS "${_part};${ARG_LABELS}"
-               ENVIRONMENT "GRASPD_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    PROPERTIES ENVIRONMENT "GRASPD_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
     DISCOVERY_TIMEOUT 60)
+  # gtest_discover_tests flattens a list-valued property, so the labels are set by a script that
+  # CTest runs after the discovered tests are defined (${name}_TESTS lists them).
+  set(_label_script "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake")
+  file(WRITE "${_label_script}"
+       "if(${name}_TESTS)\n  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${_part};${ARG_LABELS}\")\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${_label_script}")
 endfunction()
 
 # graspd_benchmark(NAME SOURCES ... [DEPS ...])
