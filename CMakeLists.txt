@@ -28,6 +28,9 @@ include(GraspdTargets)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
+find_package(absl REQUIRED)
+find_package(Protobuf REQUIRED)
+find_package(gRPC CONFIG REQUIRED)
 
 if(GRASPD_BUILD_TESTS)
   enable_testing()
@@ -38,6 +41,7 @@ if(GRASPD_BUILD_BENCH)
   find_package(benchmark REQUIRED)
 endif()
 
+add_subdirectory(proto)
 add_subdirectory(server)
 add_subdirectory(plugins)
 add_subdirectory(client)

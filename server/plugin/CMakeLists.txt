@@ -1,5 +1,4 @@
 # plugin: the SDK headers plugins build against (sdk/), typed options, and the dlopen registry.
-find_package(absl REQUIRED)
 graspd_library(graspd_plugin
   SOURCES registry.cpp options.cpp
   PUBLIC_DEPS graspd_cga graspd_common absl::status absl::statusor

@@ -1,0 +1,46 @@
+// graspd/server/service/grasp_service.h: graspd.v1.GraspService on gRPC's callback API.
+//
+// Handlers run on gRPC's threads only long enough to authenticate, validate and queue: planning
+// and physics run on the WorkerPool. A full queue answers RESOURCE_EXHAUSTED at once. A job
+// polls its JobControl, which the call's cancellation and deadline feed, and stops early.
+// No exception leaves a handler: every job is wrapped and an escaped exception becomes INTERNAL.
+#pragma once
+
+#include <memory>
+
+#include "graspd/v1/grasp_service.grpc.pb.h"
+#include "server/plugin/registry.h"
+#include "server/service/auth.h"
+#include "server/service/server_config.h"
+#include "server/service/worker_pool.h"
+
+namespace graspd::service {
+
+class GraspServiceImpl final : public graspd::v1::GraspService::CallbackService {
+ public:
+  GraspServiceImpl(const ServerConfig& config, const plugin::PluginRegistry& registry,
+                   WorkerPool& pool);
+
+  grpc::ServerUnaryReactor* ListPlugins(grpc::CallbackServerContext* context,
+                                        const v1::ListPluginsRequest* request,
+                                        v1::ListPluginsResponse* response) override;
+  grpc::ServerUnaryReactor* UploadObject(grpc::CallbackServerContext* context,
+                                         const v1::UploadObjectRequest* request,
+                                         v1::UploadObjectResponse* response) override;
+  grpc::ServerUnaryReactor* PlanGrasps(grpc::CallbackServerContext* context,
+                                       const v1::PlanGraspsRequest* request,
+                                       v1::PlanGraspsResponse* response) override;
+  grpc::ServerWriteReactor<v1::EvaluateGraspsEvent>* EvaluateGrasps(
+      grpc::CallbackServerContext* context, const v1::EvaluateGraspsRequest* request) override;
+  grpc::ServerUnaryReactor* GetHandKinematics(grpc::CallbackServerContext* context,
+                                              const v1::GetHandKinematicsRequest* request,
+                                              v1::GetHandKinematicsResponse* response) override;
+
+ private:
+  const ServerConfig& config_;
+  const plugin::PluginRegistry& registry_;
+  WorkerPool& pool_;
+  TokenCheck token_check_;
+};
+
+}  // namespace graspd::service
