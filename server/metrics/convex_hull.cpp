@@ -1,0 +1,141 @@
+// graspd/server/metrics/convex_hull.cpp: the qhull_r runner behind ConvexHull6.
+#include "server/metrics/convex_hull.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+// qhull's headers are C; their warnings are not ours.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wold-style-cast"
+#pragma GCC diagnostic ignored "-Wpedantic"
+#include <libqhull_r/qhull_ra.h>
+#pragma GCC diagnostic pop
+
+#include "server/common/check.h"
+
+namespace graspd::metrics {
+namespace {
+
+constexpr int kDim = 6;
+
+constexpr const char* kFastOptions = "qhull Q0";
+constexpr const char* kFastVolumeOptions = "qhull Q0 FA";
+constexpr const char* kMergingOptions = "qhull";
+constexpr const char* kMergingVolumeOptions = "qhull FA";
+constexpr const char* kJoggleOptions = "qhull QJ";
+constexpr const char* kJoggleVolumeOptions = "qhull QJ FA";
+
+}  // namespace
+
+struct ConvexHull6::Impl {
+  qhT qh;
+  FILE* err = nullptr;  // in-memory stream for qhull's messages
+  char* err_buffer = nullptr;
+  std::size_t err_size = 0;
+  std::vector<double> points;  // qhull keeps pointers into it while a hull is alive
+  bool built = false;          // qh holds a hull (or a failed attempt) to free
+
+  Impl() {
+    err = open_memstream(&err_buffer, &err_size);
+    GRASPD_INVARIANT(err != nullptr, "open_memstream failed");
+    qh_zero(&qh, err);
+  }
+  ~Impl() {
+    if (built) {
+      int curlong = 0, totlong = 0;
+      qh_freeqhull(&qh, qh_ALL);
+      qh_memfreeshort(&qh, &curlong, &totlong);
+    }
+    std::fclose(err);
+    std::free(err_buffer);
+  }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+
+  // One qhull run; returns qhull's exit code. The previous hull is freed first (its short
+  // memory stays pooled in qh for this run).
+  int Run(int n, const char* options) {
+    if (built) qh_freeqhull(&qh, !qh_ALL);
+    built = true;
+    std::fseek(err, 0, SEEK_SET);
+    // qhull's C API takes the command as char*; give it a private copy.
+    char command[32];
+    std::snprintf(command, sizeof command, "%s", options);
+    return qh_new_qhull(&qh, kDim, n, points.data(), False, command, nullptr, err);
+  }
+
+  std::string Message() {
+    std::fflush(err);
+    const long length = std::ftell(err);
+    std::string text(err_buffer, static_cast<std::size_t>(std::max(0L, length)));
+    const std::size_t end = text.find('\n', text.find("QH"));
+    return text.substr(0, std::min<std::size_t>(end, 400));
+  }
+
+  // True if no facet is flipped and every input point lies inside every facet's half-space.
+  bool Verified(int n, double tolerance) {
+    for (facetT* f = qh.facet_list; f != nullptr && f->next != nullptr; f = f->next) {
+      if (f->flipped || f->normal == nullptr) return false;
+      for (int p = 0; p < n; ++p) {
+        const double* x = &points[static_cast<std::size_t>(kDim * p)];
+        double d = f->offset;
+        for (int a = 0; a < kDim; ++a)
+          d += f->normal[a] * x[a];
+        if (d > tolerance) return false;
+      }
+    }
+    return true;
+  }
+
+  HullSummary Summary(HullPass pass) {
+    HullSummary s;
+    s.full_dimensional = true;
+    s.pass = pass;
+    s.min_offset = std::numeric_limits<double>::infinity();
+    for (facetT* f = qh.facet_list; f != nullptr && f->next != nullptr; f = f->next) {
+      // qhull's hyperplane is normal.x + offset = 0 with the inside negative, so the origin
+      // is at signed distance -offset inside it.
+      s.min_offset = std::min(s.min_offset, -f->offset);
+      ++s.num_facets;
+    }
+    s.volume = qh.totvol;
+    return s;
+  }
+};
+
+ConvexHull6::ConvexHull6() : impl_(std::make_unique<Impl>()) {}
+ConvexHull6::~ConvexHull6() = default;
+ConvexHull6::ConvexHull6(ConvexHull6&&) noexcept = default;
+ConvexHull6& ConvexHull6::operator=(ConvexHull6&&) noexcept = default;
+
+HullSummary ConvexHull6::Compute(
+    const Eigen::Ref<const Eigen::Matrix<double, 6, Eigen::Dynamic>>& points, bool want_volume) {
+  GRASPD_CHECK_ARG(points.allFinite(), "ConvexHull6: points must be finite");
+  const int n = static_cast<int>(points.cols());
+  if (n <= kDim) return {};
+  Impl& impl = *impl_;
+  impl.points.resize(static_cast<std::size_t>(kDim * n));
+  Eigen::Map<Eigen::Matrix<double, 6, Eigen::Dynamic>>(impl.points.data(), kDim, n) = points;
+  const double tolerance = kHullVerifyTolerance * points.cwiseAbs().maxCoeff() + 1e-12;
+
+  int code = impl.Run(n, want_volume ? kFastVolumeOptions : kFastOptions);
+  if (code == qh_ERRnone && impl.Verified(n, tolerance)) return impl.Summary(HullPass::kUnmerged);
+  if (code == qh_ERRsingular) return {};  // flat input: nothing to merge
+  code = impl.Run(n, want_volume ? kMergingVolumeOptions : kMergingOptions);
+  if (code == qh_ERRnone) return impl.Summary(HullPass::kMerged);
+  if (code == qh_ERRsingular) return {};
+  // Merging can fail on nearly degenerate input (QH6271 "wide merge"); joggling avoids it.
+  const std::string merge_error = impl.Message();
+  code = impl.Run(n, want_volume ? kJoggleVolumeOptions : kJoggleOptions);
+  if (code == qh_ERRnone) return impl.Summary(HullPass::kJoggled);
+  if (code == qh_ERRsingular) return {};
+  throw std::runtime_error("ConvexHull6: qhull failed (exit " + std::to_string(code) +
+                           "): " + impl.Message() + " (merging pass: " + merge_error + ")");
+}
+
+}  // namespace graspd::metrics
