@@ -1,3 +1,5 @@
-# common: checks and conventions shared by every part; no third-party dependencies.
-add_library(graspd_common INTERFACE)
-target_include_directories(graspd_common INTERFACE ${PROJECT_SOURCE_DIR})
+# common: checks, conventions, message building and hashing shared by every part.
+find_package(OpenSSL REQUIRED)
+add_library(graspd_common STATIC sha256.cpp)
+target_include_directories(graspd_common PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(graspd_common PRIVATE OpenSSL::Crypto graspd_warnings graspd_sanitizers)

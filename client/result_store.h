@@ -1,0 +1,138 @@
+// graspd/client/result_store.h: a campaign's results in an embedded SQLite database.
+//
+// Schema (version 1; WAL journal, so readers never block the writer and a killed process
+// leaves the file consistent):
+//   meta(key PRIMARY KEY, value)                 schema_version
+//   campaign(id = 1, name, hash, settings JSON, source_path, created_at, updated_at)
+//   work_items(key PRIMARY KEY, seq, object, style, pose_id, friction, spec JSON,
+//              status pending|done|failed, attempts, error, endpoint, candidates, held,
+//              plan_note, wall_s, finished_at)
+//   results(id, item_key -> work_items.key, object, style, candidate_index, friction, pose_id,
+//           outcome, reason, score, reachable, metrics JSON, candidate JSON, trajectory JSON|NULL,
+//           UNIQUE(item_key, style, candidate_index))
+// Exactly once: an item's result rows and its status 'done' are written in one transaction,
+// which also checks the item is not done yet. A crash before COMMIT leaves the item pending
+// with no rows, so a re-run does it again; a crash after leaves it done, so a re-run skips it.
+// One database holds one campaign (by hash); AdoptCampaign refuses another unless forced.
+// All methods are thread-safe (one connection behind a mutex: writes are short).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "client/campaign_plan.h"
+#include "client/sqlite.h"
+
+namespace graspd::client {
+
+// One candidate's outcome, a row of `results`.
+struct ResultRow {
+  std::string item_key;
+  std::string object;
+  std::string style;
+  int candidate_index = 0;
+  double friction = 0.0;
+  int pose_id = 0;
+  std::string outcome;  // HELD, SLIPPED, DROPPED, NOT_REACHED, UNSTABLE_SIMULATION, ...
+  std::string reason;
+  double score = 0.0;
+  bool reachable = false;
+  nlohmann::json metrics = nlohmann::json::object();  // flat {name: value}
+  std::string candidate_json;                         // the GraspCandidate, JSON
+  std::optional<std::string> trajectory_json;         // the Trajectory, JSON, if recorded
+};
+
+// A finished work item.
+struct ItemResult {
+  std::vector<ResultRow> rows;
+  int candidates = 0;
+  int held = 0;
+  double wall_s = 0.0;
+  int attempts = 1;
+  std::string endpoint;   // the server's peer address as gRPC reports it
+  std::string plan_note;  // why a style found nothing, if it did not
+};
+
+struct StoredItem {
+  std::string key;
+  int64_t seq = 0;
+  std::string object;
+  std::string style;
+  int pose_id = 0;
+  double friction = 0.0;
+  std::string status;  // pending, done, failed
+  int attempts = 0;
+  std::string error;
+  int candidates = 0;
+  int held = 0;
+  std::string plan_note;
+};
+
+struct CampaignRecord {
+  std::string name;
+  std::string hash;
+  nlohmann::json settings;
+  std::string source_path;
+  std::string created_at;
+};
+
+struct AdoptOutcome {
+  bool created = false;       // the database was empty
+  bool replaced = false;      // --force replaced another campaign
+  int64_t items_dropped = 0;  // work items of the old campaign that are not in the new one
+  int64_t results_dropped = 0;
+};
+
+struct MergeOutcome {
+  int64_t items_taken = 0;  // done in the source and not yet done here
+  int64_t results_taken = 0;
+  int64_t items_added = 0;  // new here, in any status
+};
+
+class ResultStore {
+ public:
+  // create false: the file must exist (export, summary). @throws CommandError(kExitDatabase).
+  static std::unique_ptr<ResultStore> Open(const std::string& path, bool create = true);
+
+  // Binds the database to `plan`'s campaign. A database holding another campaign is refused
+  // (CommandError kExitDatabase naming both) unless `force`: then the campaign is replaced and
+  // the old work items not in `plan` are deleted with their results; items with the same key
+  // are the same work (campaign_plan.h) and keep their results.
+  AdoptOutcome AdoptCampaign(const CampaignPlan& plan, bool force);
+  // Adds `items` as pending unless present; one transaction.
+  void RegisterItems(const CampaignPlan& plan, const std::vector<const WorkItem*>& items);
+
+  std::set<std::string> DoneKeys();
+  // Writes the item's rows and marks it done, atomically. Returns false and writes nothing if
+  // it is already done (another process finished it first).
+  bool RecordDone(const std::string& key, const ItemResult& result);
+  // Marks a not-done item failed with the error; a later run tries it again.
+  void RecordFailure(const std::string& key, int attempts, const std::string& error);
+
+  // Joins another database of the same campaign (a shard) into this one, in one transaction:
+  // its done items not done here are taken with their results; its other items are added if
+  // unknown here. An empty database takes the source's campaign. @throws
+  // CommandError(kExitDatabase) if the source is missing or holds another campaign.
+  MergeOutcome MergeFrom(const std::string& source_path);
+
+  std::optional<CampaignRecord> LoadCampaign();
+  std::vector<StoredItem> LoadItems();                         // in seq order
+  std::vector<ResultRow> LoadResults(bool with_trajectories);  // by item seq, candidate index
+  int64_t CountResults();
+  const std::string& path() const { return db_.path(); }
+
+ private:
+  explicit ResultStore(const std::string& path, bool create);
+  void CreateSchema();
+
+  std::mutex mutex_;
+  SqliteDatabase db_;
+};
+
+}  // namespace graspd::client
