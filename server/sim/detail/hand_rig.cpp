@@ -1,0 +1,335 @@
+// graspd/server/sim/detail/hand_rig.cpp: the BH8 multibody, its shapes and drives.
+#include "server/sim/detail/hand_rig.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "server/common/check.h"
+#include "server/sim/sim_hand.h"
+
+namespace graspd::sim {
+namespace detail {
+namespace {
+
+constexpr int kSpreadLink = 0;  // F1 knuckle
+constexpr int kMirrorLink = 3;  // F2 knuckle
+constexpr std::array<int, 3> kProximalLink = {1, 4, 6};
+// Spread servo: the position error corrected per step (a stiff but not ringing servo).
+constexpr double kSpreadServoErp = 0.2;
+// A joint at its upper limit within this counts as there (rad).
+constexpr double kAtLimitTolerance = 1e-3;
+
+int BulletIndex(HandLink link) {
+  return static_cast<int>(link) - 1;
+}
+
+std::unique_ptr<btBoxShape> MakeBox(const Eigen::Vector3d& half, double margin) {
+  auto box = std::make_unique<btBoxShape>(ToBt(half));
+  box->setMargin(margin);
+  return box;
+}
+
+}  // namespace
+
+HandShapes::HandShapes(const HandArticulation& hand) {
+  const double margin = hand.settings().margin_m;
+  for (const LinkDescription& link : hand.links()) {
+    const bool palm = link.link == HandLink::kPalm;
+    if (!palm && link.boxes.size() == 1 && link.boxes.front().p_BC.norm() == 0.0) {
+      roots_.push_back(MakeBox(link.boxes.front().half_extents, margin));
+    } else {
+      auto compound = std::make_unique<btCompoundShape>(/*enableDynamicAabbTree=*/false);
+      if (palm) {
+        auto cylinder = std::make_unique<btCylinderShapeZ>(
+            btVector3(link.cylinder_radius_m, link.cylinder_radius_m, link.cylinder_half_height_m));
+        cylinder->setMargin(margin);
+        btTransform at = btTransform::getIdentity();
+        at.setOrigin(ToBt(link.p_HCylinder));
+        compound->addChildShape(at, cylinder.get());
+        children_.push_back(std::move(cylinder));
+      }
+      for (const CollisionBox& box : link.boxes) {
+        auto child = MakeBox(box.half_extents, margin);
+        btTransform at = btTransform::getIdentity();
+        at.setOrigin(ToBt(box.p_BC));
+        compound->addChildShape(at, child.get());
+        children_.push_back(std::move(child));
+      }
+      roots_.push_back(std::move(compound));
+    }
+    by_link_[static_cast<int>(link.link)] = roots_.back().get();
+  }
+}
+
+HandShapes::~HandShapes() {
+  roots_.clear();
+  children_.clear();
+}
+
+std::unique_ptr<btMultiBody> BuildHandMultiBody(const HandArticulation& hand,
+                                                const hand::HandState& state,
+                                                const Eigen::Isometry3d& X_WH) {
+  const LinkDescription& palm = hand.link(HandLink::kPalm);
+  auto body = std::make_unique<btMultiBody>(kMovingLinkCount, palm.mass_kg, ToBt(palm.inertia_B),
+                                            /*fixedBase=*/false, /*canSleep=*/false);
+  body->setBaseWorldTransform(ToBt(X_WH));  // the palm's body frame is H
+  for (int i = 1; i < kHandLinkCount; ++i) {
+    const LinkDescription& link = hand.links()[static_cast<std::size_t>(i)];
+    const LinkDescription& parent = hand.link(link.parent);
+    const Eigen::Matrix3d R_HB = link.X_HB.linear();
+    const Eigen::Matrix3d R_HP = parent.X_HB.linear();
+    // Bullet's rotParentToThis maps parent-body coordinates to this body's.
+    btQuaternion parent_to_this;
+    ToBt(Eigen::Matrix3d(R_HB.transpose() * R_HP)).getRotation(parent_to_this);
+    const Eigen::Vector3d axis_B = R_HB.transpose() * link.axis_H;
+    const Eigen::Vector3d parent_com_to_pivot =
+        R_HP.transpose() * (link.p_HJ - parent.X_HB.translation());
+    const Eigen::Vector3d pivot_to_com = R_HB.transpose() * (link.X_HB.translation() - link.p_HJ);
+    // The drive's reflected inertia acts about the joint axis, which is B's z axis.
+    const Eigen::Vector3d inertia = link.inertia_B + link.armature_kg_m2 * Eigen::Vector3d::UnitZ();
+    body->setupRevolute(i - 1, link.mass_kg, ToBt(inertia), BulletIndex(link.parent),
+                        parent_to_this, ToBt(axis_B), ToBt(parent_com_to_pivot), ToBt(pivot_to_com),
+                        /*disableParentCollision=*/true);
+  }
+  body->finalizeMultiDof();
+  for (int i = 1; i < kHandLinkCount; ++i) {
+    body->setJointPos(i - 1, HandArticulation::JointAngle(static_cast<HandLink>(i), state));
+  }
+  // The links touch each other only at their joints; the hand never grasps itself.
+  body->setHasSelfCollision(false);
+  // Bullet's default damping acts on absolute link velocities and would drag on a moving palm.
+  body->setLinearDamping(0.0);
+  body->setAngularDamping(0.0);
+  return body;
+}
+
+template <typename T>
+T* HandRig::Add(std::unique_ptr<T> constraint) {
+  T* raw = constraint.get();
+  world_->addMultiBodyConstraint(raw);
+  constraints_.push_back(std::move(constraint));
+  return raw;
+}
+
+HandRig::HandRig(const SimHand& hand, const HandDriveSettings& drive, const SolverSettings& solver,
+                 btMultiBodyDynamicsWorld* world, const hand::HandState& initial,
+                 const Eigen::Isometry3d& X_WH, double friction, int group, int mask)
+    : hand_(hand.articulation()), drive_(drive), h_(solver.time_step_s), world_(world) {
+  body_ = BuildHandMultiBody(hand_, initial, X_WH);
+  world_->addMultiBody(body_.get());
+  for (int i = -1; i < kMovingLinkCount; ++i) {
+    auto collider = std::make_unique<btMultiBodyLinkCollider>(body_.get(), i);
+    collider->setCollisionShape(hand.shapes().shape(static_cast<HandLink>(i + 1)));
+    collider->setFriction(friction);
+    collider->setRestitution(0.0);
+    collider->setRollingFriction(0.0);
+    collider->setSpinningFriction(0.0);
+    collider->setUserIndex(i + 1);
+    collider->setActivationState(DISABLE_DEACTIVATION);
+    world_->addCollisionObject(collider.get(), group, mask);
+    if (i < 0) {
+      body_->setBaseCollider(collider.get());
+    } else {
+      body_->getLink(i).m_collider = collider.get();
+    }
+    colliders_.push_back(std::move(collider));
+  }
+  body_->setBaseDynamicType(btCollisionObject::CF_KINEMATIC_OBJECT);
+  SetPalmMotion(X_WH, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+
+  const hand::JointLimits& limits = hand_.model().limits();
+  const double hold = drive_.hold_torque_nm * h_;
+  const double coupling_erp = solver.coupling_erp / solver.erp;  // Bullet multiplies the two
+
+  auto spread = std::make_unique<btMultiBodyJointMotor>(body_.get(), kSpreadLink, 0.0,
+                                                        drive_.spread_torque_nm * h_);
+  spread->setPositionTarget(initial.spread, 1.0);
+  spread->setVelocityTarget(0.0, 1.0);
+  spread->setErp(kSpreadServoErp);
+  Add(std::move(spread));
+  auto mirror = std::make_unique<btMultiBodyGearConstraint>(
+      body_.get(), kMirrorLink, body_.get(), kSpreadLink, btVector3(0, 0, 0), btVector3(0, 0, 0),
+      btMatrix3x3::getIdentity(), btMatrix3x3::getIdentity());
+  mirror->setGearRatio(-1.0);  // q_F2 - q_F1 = 0
+  mirror->setErp(coupling_erp);
+  mirror->setMaxAppliedImpulse(hold);
+  Add(std::move(mirror));
+  for (int link : {kSpreadLink, kMirrorLink}) {
+    auto limit = std::make_unique<btMultiBodyJointLimitConstraint>(
+        body_.get(), link, limits.spread_lower, limits.spread_upper);
+    limit->setMaxAppliedImpulse(hold);
+    Add(std::move(limit));
+  }
+
+  for (int k = 0; k < 3; ++k) {
+    Finger& f = fingers_[static_cast<std::size_t>(k)];
+    f.proximal = kProximalLink[static_cast<std::size_t>(k)];
+    f.distal = f.proximal + 1;
+    // At rest the worm holds the finger (velocity 0 up to hold_torque_nm).
+    f.proximal_motor = Add(std::make_unique<btMultiBodyJointMotor>(body_.get(), f.proximal, 0.0,
+                                                                   drive_.hold_torque_nm * h_));
+    f.distal_motor = Add(std::make_unique<btMultiBodyJointMotor>(body_.get(), f.distal, 0.0, 0.0));
+    auto coupling = std::make_unique<btMultiBodyGearConstraint>(
+        body_.get(), f.distal, body_.get(), f.proximal, btVector3(0, 0, 0), btVector3(0, 0, 0),
+        btMatrix3x3::getIdentity(), btMatrix3x3::getIdentity());
+    coupling->setGearRatio(-hand_.model().drivetrain().CouplingRatio());  // q3 - q2 / 3 = 0
+    coupling->setErp(coupling_erp);
+    coupling->setMaxAppliedImpulse(hold);
+    f.coupling = Add(std::move(coupling));
+    f.proximal_limit = Add(std::make_unique<btMultiBodyJointLimitConstraint>(
+        body_.get(), f.proximal, limits.proximal_lower, limits.proximal_upper));
+    f.proximal_limit->setMaxAppliedImpulse(hold);
+    f.distal_limit = Add(std::make_unique<btMultiBodyJointLimitConstraint>(
+        body_.get(), f.distal, limits.distal_lower, limits.distal_upper));
+    f.distal_limit->setMaxAppliedImpulse(hold);
+  }
+}
+
+HandRig::~HandRig() {
+  for (auto it = constraints_.rbegin(); it != constraints_.rend(); ++it) {
+    world_->removeMultiBodyConstraint(it->get());
+  }
+  for (auto it = colliders_.rbegin(); it != colliders_.rend(); ++it) {
+    world_->removeCollisionObject(it->get());
+  }
+  world_->removeMultiBody(body_.get());
+}
+
+void HandRig::SetPalmMotion(const Eigen::Isometry3d& X_WH, const Eigen::Vector3d& v_W,
+                            const Eigen::Vector3d& omega_W) {
+  const btTransform X = ToBt(X_WH);
+  body_->setBaseWorldTransform(X);
+  body_->setInterpolateBaseWorldTransform(X);
+  body_->setBaseVel(ToBt(v_W));
+  body_->setBaseOmega(ToBt(omega_W));
+  // The colliders follow now, so that collision detection sees the palm where it is.
+  body_->forwardKinematics(world_to_local_, local_origin_);
+  body_->updateCollisionObjectWorldTransforms(world_to_local_, local_origin_);
+}
+
+void HandRig::StartClosing(const std::array<bool, 3>& fingers, double proximal_speed) {
+  for (int k = 0; k < 3; ++k) {
+    Finger& f = fingers_[static_cast<std::size_t>(k)];
+    if (!fingers[static_cast<std::size_t>(k)] || f.closing) continue;
+    f.closing = true;
+    f.speed = proximal_speed;
+    f.proximal_motor->setVelocityTarget(proximal_speed, 1.0);
+    // The clutch passes at most torque_switch_nm to J2 (beyond it, it slips and breaks away).
+    f.proximal_motor->setMaxAppliedImpulse(
+        std::min(drive_.proximal_torque_nm, drive_.torque_switch_nm) * h_);
+  }
+}
+
+void HandRig::Break(int k) {
+  Finger& f = fingers_[static_cast<std::size_t>(k)];
+  f.broken = true;
+  // The clutch free-wheels: no motor torque reaches J2 any more, and its worm holds the
+  // proximal link where it is (velocity 0 up to hold_torque_nm). The gear is released (Bullet
+  // skips a constraint with no impulse).
+  f.coupling->setMaxAppliedImpulse(0.0);
+  f.proximal_motor->setVelocityTarget(0.0, 1.0);
+  f.proximal_motor->setMaxAppliedImpulse(drive_.hold_torque_nm * h_);
+  const hand::Drivetrain& d = hand_.model().drivetrain();
+  f.distal_motor->setVelocityTarget(f.speed * d.proximal_ratio / d.distal_drive_ratio, 1.0);
+  f.distal_motor->setMaxAppliedImpulse(drive_.distal_torque_nm * h_);
+}
+
+void HandRig::UpdateDrive(double dt, const std::array<bool, 3>& proximal_contact,
+                          std::vector<DriveEvent>& events) {
+  const hand::JointLimits& limits = hand_.model().limits();
+  const double s = drive_.stall_speed_rad_s;
+  for (int k = 0; k < 3; ++k) {
+    Finger& f = fingers_[static_cast<std::size_t>(k)];
+    if (!f.closing) continue;
+    const double qp = body_->getJointPos(f.proximal);
+    const double vp = body_->getJointVel(f.proximal), vd = body_->getJointVel(f.distal);
+    const bool still = std::abs(vp) < s && std::abs(vd) < s;
+    f.stall_timer = still ? f.stall_timer + dt : 0.0;
+    const bool stalled = f.stall_timer >= drive_.stall_time_s;
+    if (stalled && !f.stalled) events.push_back({DriveEvent::Kind::kStall, k});
+    f.stalled = stalled;
+
+    if (f.broken) continue;
+    const double torque = f.proximal_motor->getAppliedImpulse(0) / h_;
+    const bool blocked =
+        proximal_contact[static_cast<std::size_t>(k)] && std::abs(vp) < s &&
+        torque >= std::min(drive_.proximal_torque_nm, drive_.torque_switch_nm) * (1.0 - 1e-9);
+    f.break_timer = blocked ? f.break_timer + dt : 0.0;
+    if (f.break_timer >= drive_.breakaway_time_s ||
+        qp >= limits.proximal_upper - kAtLimitTolerance) {
+      Break(k);
+      f.stalled = false;
+      f.stall_timer = 0.0;
+      events.push_back({DriveEvent::Kind::kBreakaway, k});
+    }
+  }
+}
+
+bool HandRig::AllClosingStalled() const {
+  return std::all_of(fingers_.begin(), fingers_.end(),
+                     [](const Finger& f) { return !f.closing || f.stalled; });
+}
+
+hand::HandState HandRig::State() const {
+  hand::HandState state;
+  state.spread = body_->getJointPos(kSpreadLink);
+  for (int k = 0; k < 3; ++k) {
+    const Finger& f = fingers_[static_cast<std::size_t>(k)];
+    state.proximal[static_cast<std::size_t>(k)] = body_->getJointPos(f.proximal);
+    state.distal[static_cast<std::size_t>(k)] = body_->getJointPos(f.distal);
+    state.breakaway[static_cast<std::size_t>(k)] = f.broken;
+  }
+  return state;
+}
+
+Eigen::Isometry3d HandRig::PalmPose() const {
+  return FromBt(body_->getBaseWorldTransform());
+}
+
+double HandRig::MaxJointSpeed() const {
+  double m = 0.0;
+  for (int i = 0; i < body_->getNumLinks(); ++i)
+    m = std::max(m, std::abs(body_->getJointVel(i)));
+  return m;
+}
+
+bool HandRig::IsFinite() const {
+  for (int i = 0; i < body_->getNumLinks(); ++i) {
+    if (!std::isfinite(body_->getJointPos(i)) || !std::isfinite(body_->getJointVel(i))) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace detail
+
+SimHand::SimHand(HandArticulation articulation)
+    : articulation_(std::move(articulation)),
+      shapes_(std::make_unique<detail::HandShapes>(articulation_)) {}
+
+SimHand::~SimHand() = default;
+
+std::shared_ptr<const SimHand> SimHand::Create(const hand::BarrettHandModel& model,
+                                               const HandBodySettings& settings) {
+  return std::shared_ptr<const SimHand>(new SimHand(HandArticulation::FromModel(model, settings)));
+}
+
+std::array<Eigen::Isometry3d, kHandLinkCount> BulletLinkPoses(const HandArticulation& hand,
+                                                              const hand::HandState& state) {
+  std::unique_ptr<btMultiBody> body =
+      detail::BuildHandMultiBody(hand, state, Eigen::Isometry3d::Identity());
+  btAlignedObjectArray<btQuaternion> world_to_local;
+  btAlignedObjectArray<btVector3> local_origin;
+  body->forwardKinematics(world_to_local, local_origin);
+  std::array<Eigen::Isometry3d, kHandLinkCount> out;
+  out[0] = Eigen::Isometry3d::Identity();
+  for (int i = 1; i < kHandLinkCount; ++i) {
+    const LinkDescription& link = hand.links()[static_cast<std::size_t>(i)];
+    const btTransform X_WB(world_to_local[i].inverse(), local_origin[i]);
+    out[static_cast<std::size_t>(i)] = detail::FromBt(X_WB) * link.X_HB.inverse() * link.X_HL;
+  }
+  return out;
+}
+
+}  // namespace graspd::sim

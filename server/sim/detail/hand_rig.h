@@ -1,0 +1,129 @@
+// graspd/server/sim/detail/hand_rig.h: the BH8 as a btMultiBody in one trial's world, with its
+// drives: motors, joint limits, the distal coupling and the TorqueSwitch.
+//
+// Internal to server/sim (includes Bullet).
+//
+// Base. The palm is the multibody's base, kinematic (CF_KINEMATIC_OBJECT): the trial protocol
+// sets its pose and velocity before every physics step, contacts see that velocity, and no
+// force moves it (the arm is infinitely stiff).
+//
+// Drives, per finger (drivetrain.h of server/hand for the mechanism):
+//  * at rest (not closing): a velocity-0 motor on J2 with hold_torque_nm (the self-locking
+//    worm) and the gear below;
+//  * coupled: a velocity motor on J2 (target: the closing speed, torque limited to
+//    min(proximal_torque_nm, torque_switch_nm): the clutch passes no more) and a
+//    btMultiBodyGearConstraint J3 - J2 / 3 = 0 (ratio -1/3, ERP raised to coupling_erp) that
+//    carries the motor's torque on to the distal link;
+//  * TorqueSwitch breakaway: when J2 is blocked by the object (in contact, not turning, its
+//    motor at the clutch's torque) for breakaway_time_s, or J2 reaches its upper limit, the
+//    gear is released, the free-wheeling clutch passes no torque to J2 any more and its worm
+//    holds it in place (velocity 0 up to hold_torque_nm), and a velocity motor on J3 closes it
+//    at the post-breakaway rate (4/3 of J2's coupled speed: 1/93.75 against 1/375 per motor
+//    radian) with distal_torque_nm.
+// Joint limits are the model's, as Bullet limit constraints. Spread: a position servo on F1's
+// knuckle (spread_torque_nm) and a gear F2 = F1 (ratio -1), the one spread motor driving both
+// in mirror. Every torque is bounded (an impulse limit per step), so is every force.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "server/hand/hand_state.h"
+#include "server/sim/detail/bullet.h"
+#include "server/sim/hand_articulation.h"
+#include "server/sim/sim_settings.h"
+
+namespace graspd::sim {
+class SimHand;
+}
+
+namespace graspd::sim::detail {
+
+class HandShapes {
+ public:
+  explicit HandShapes(const HandArticulation& hand);
+  ~HandShapes();
+  btCollisionShape* shape(HandLink link) const { return by_link_[static_cast<int>(link)]; }
+
+ private:
+  std::vector<std::unique_ptr<btCollisionShape>> children_;  // outlive the compounds
+  std::vector<std::unique_ptr<btCollisionShape>> roots_;
+  std::array<btCollisionShape*, kHandLinkCount> by_link_{};
+};
+
+// The multibody of `hand` (in no world), its joints at `state`, its base at X_WH; link i of the
+// multibody is HandLink i + 1.
+std::unique_ptr<btMultiBody> BuildHandMultiBody(const HandArticulation& hand,
+                                                const hand::HandState& state,
+                                                const Eigen::Isometry3d& X_WH);
+
+// User index carried by every hand collider: the HandLink. The object carries kObjectIndex.
+inline constexpr int kObjectIndex = 100;
+
+struct DriveEvent {
+  enum class Kind { kBreakaway, kStall } kind = Kind::kStall;
+  int finger = 0;
+};
+
+class HandRig {
+ public:
+  HandRig(const SimHand& hand, const HandDriveSettings& drive, const SolverSettings& solver,
+          btMultiBodyDynamicsWorld* world, const hand::HandState& initial,
+          const Eigen::Isometry3d& X_WH, double friction, int group, int mask);
+  ~HandRig();
+  HandRig(const HandRig&) = delete;
+  HandRig& operator=(const HandRig&) = delete;
+
+  // Before each physics step: the palm at X_WH moving with (v_W, omega_W).
+  void SetPalmMotion(const Eigen::Isometry3d& X_WH, const Eigen::Vector3d& v_W,
+                     const Eigen::Vector3d& omega_W);
+  // Starts closing the chosen fingers at `proximal_speed` (J2, rad/s); the others are locked.
+  void StartClosing(const std::array<bool, 3>& fingers, double proximal_speed);
+  // Once per control step: stall and breakaway detection. proximal_contact[k]: finger k's
+  // proximal link touches the object.
+  void UpdateDrive(double dt, const std::array<bool, 3>& proximal_contact,
+                   std::vector<DriveEvent>& events);
+  // Every closing finger stalled (or no finger closing).
+  bool AllClosingStalled() const;
+
+  hand::HandState State() const;
+  Eigen::Isometry3d PalmPose() const;
+  double MaxJointSpeed() const;
+  bool IsFinite() const;
+  btMultiBody* body() const { return body_.get(); }
+
+ private:
+  struct Finger {
+    bool closing = false;
+    bool broken = false;
+    bool stalled = false;
+    double speed = 0.0;
+    double stall_timer = 0.0;
+    double break_timer = 0.0;
+    int proximal = 0, distal = 0;  // multibody link indices
+    btMultiBodyJointMotor* proximal_motor = nullptr;
+    btMultiBodyJointMotor* distal_motor = nullptr;
+    btMultiBodyGearConstraint* coupling = nullptr;
+    btMultiBodyJointLimitConstraint* proximal_limit = nullptr;
+    btMultiBodyJointLimitConstraint* distal_limit = nullptr;
+  };
+
+  void Break(int k);
+  template <typename T>
+  T* Add(std::unique_ptr<T> constraint);
+
+  const HandArticulation& hand_;
+  HandDriveSettings drive_;
+  double h_;  // physics step, s: torques become impulses per step
+  btMultiBodyDynamicsWorld* world_;
+  std::unique_ptr<btMultiBody> body_;
+  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders_;
+  std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints_;
+  std::array<Finger, 3> fingers_;
+  btAlignedObjectArray<btQuaternion> world_to_local_;  // forward-kinematics scratch
+  btAlignedObjectArray<btVector3> local_origin_;
+};
+
+}  // namespace graspd::sim::detail

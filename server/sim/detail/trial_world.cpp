@@ -1,0 +1,173 @@
+// graspd/server/sim/detail/trial_world.cpp: the per-trial Bullet world.
+#include "server/sim/detail/trial_world.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "server/sim/detail/object_shape.h"
+
+namespace graspd::sim::detail {
+namespace {
+
+// Collision groups: the hand meets the object only (its own links never collide).
+constexpr int kHandGroup = 1 << 6;
+constexpr int kObjectGroup = 1 << 7;
+
+}  // namespace
+
+TrialWorld::TrialWorld(const TrialRequest& r, const hand::HandState& initial,
+                       const Eigen::Isometry3d& X_WH, const Eigen::Isometry3d& X_WO)
+    : h_(r.solver.time_step_s), X_BO_(r.object->X_OB().inverse()) {
+  // Bullet's default pools (4096 manifolds and algorithms, megabytes zeroed per world) dwarf a
+  // trial's needs: one object against nine links uses a few dozen; beyond the pool Bullet
+  // falls back to the heap.
+  btDefaultCollisionConstructionInfo pools;
+  pools.m_defaultMaxPersistentManifoldPoolSize = 64;
+  pools.m_defaultMaxCollisionAlgorithmPoolSize = 64;
+  configuration_ = std::make_unique<btDefaultCollisionConfiguration>(pools);
+  dispatcher_ = std::make_unique<btCollisionDispatcher>(configuration_.get());
+  broadphase_ = std::make_unique<btDbvtBroadphase>();
+  solver_ = std::make_unique<btMultiBodyConstraintSolver>();
+  world_ = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher_.get(), broadphase_.get(),
+                                                      solver_.get(), configuration_.get());
+  world_->setGravity(btVector3(0, 0, 0));  // the object carries its own gravity
+
+  btContactSolverInfo& info = world_->getSolverInfo();
+  info.m_timeStep = h_;
+  info.m_numIterations = r.solver.solver_iterations;
+  info.m_erp = r.solver.erp;
+  info.m_erp2 = r.solver.erp;
+  info.m_frictionERP = r.solver.erp;
+  info.m_globalCfm = r.solver.cfm;
+  info.m_splitImpulse = false;  // not implemented for multibodies (see sim_settings.h)
+  info.m_warmstartingFactor = r.solver.warmstarting_factor;
+  info.m_leastSquaresResidualThreshold = r.solver.residual_threshold;
+  info.m_restitution = 0.0;
+  info.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_USE_2_FRICTION_DIRECTIONS;
+
+  hand_ = std::make_unique<HandRig>(*r.hand, r.drive, r.solver, world_.get(), initial, X_WH,
+                                    r.hand_friction, kHandGroup, kObjectGroup);
+
+  const SimObject& object = *r.object;
+  btRigidBody::btRigidBodyConstructionInfo body_info(
+      object.mass_kg(), nullptr, object.shape().root(), ToBt(object.inertia_B()));
+  body_info.m_friction = r.object_friction;
+  body_info.m_restitution = 0.0;
+  body_info.m_rollingFriction = 0.0;
+  body_info.m_spinningFriction = 0.0;
+  body_info.m_linearDamping = 0.0;
+  body_info.m_angularDamping = 0.0;
+  body_info.m_startWorldTransform = ToBt(Eigen::Isometry3d(X_WO * object.X_OB()));
+  object_ = std::make_unique<btRigidBody>(body_info);
+  object_->setFlags(object_->getFlags() | BT_DISABLE_WORLD_GRAVITY);
+  object_->setGravity(btVector3(0, 0, 0));
+  object_->setActivationState(DISABLE_DEACTIVATION);
+  object_->setUserIndex(kObjectIndex);
+  world_->addRigidBody(object_.get(), kObjectGroup, kHandGroup);
+}
+
+TrialWorld::~TrialWorld() {
+  ReleaseObject();
+  world_->removeRigidBody(object_.get());
+  hand_.reset();
+}
+
+void TrialWorld::SetPalmMotion(const Eigen::Isometry3d& X_WH, const Eigen::Vector3d& v_W,
+                               const Eigen::Vector3d& omega_W) {
+  hand_->SetPalmMotion(X_WH, v_W, omega_W);
+}
+
+void TrialWorld::SetObjectGravity(const Eigen::Vector3d& g_W) {
+  object_->setGravity(ToBt(g_W));
+}
+
+void TrialWorld::HoldObject() {
+  fixture_ = std::make_unique<btGeneric6DofSpring2Constraint>(*object_, btTransform::getIdentity());
+  for (int axis = 0; axis < 6; ++axis)
+    fixture_->setLimit(axis, 0.0, 0.0);
+  fixture_feedback_ = btJointFeedback();
+  fixture_->setJointFeedback(&fixture_feedback_);
+  world_->addConstraint(fixture_.get(), /*disableCollisionsBetweenLinkedBodies=*/true);
+}
+
+void TrialWorld::ReleaseObject() {
+  if (fixture_ == nullptr) return;
+  world_->removeConstraint(fixture_.get());
+  fixture_.reset();
+}
+
+double TrialWorld::FixtureForce() const {
+  return fixture_ == nullptr ? 0.0 : FromBt(fixture_feedback_.m_appliedForceBodyB).norm();
+}
+
+void TrialWorld::ApplyObjectForce(const Eigen::Vector3d& f_W) {
+  object_->applyCentralForce(ToBt(f_W));
+}
+
+void TrialWorld::Step() {
+  world_->stepSimulation(h_, 0, h_);
+}
+
+void TrialWorld::DetectCollisions() {
+  world_->performDiscreteCollisionDetection();
+}
+
+ContactScan TrialWorld::Scan(double contact_distance_m) const {
+  ContactScan scan;
+  const Eigen::Isometry3d X_OW = ObjectPose().inverse();
+  const int manifolds = dispatcher_->getNumManifolds();
+  for (int i = 0; i < manifolds; ++i) {
+    const btPersistentManifold* m = dispatcher_->getManifoldByIndexInternal(i);
+    const int ia = m->getBody0()->getUserIndex();
+    const int ib = m->getBody1()->getUserIndex();
+    const auto is_link = [](int index) { return index >= 0 && index < kHandLinkCount; };
+    bool object_is_b = false;
+    if (ib == kObjectIndex && is_link(ia)) {
+      object_is_b = true;
+    } else if (!(ia == kObjectIndex && is_link(ib))) {
+      continue;  // not a hand-object pair
+    }
+    const int link = object_is_b ? ia : ib;
+    for (int j = 0; j < m->getNumContacts(); ++j) {
+      const btManifoldPoint& p = m->getContactPoint(j);
+      const double distance = p.getDistance();
+      scan.max_penetration_m = std::max(scan.max_penetration_m, -distance);
+      if (distance > contact_distance_m) continue;
+      // Bullet's normal is on B and points towards A.
+      const btVector3 n_outward_W = object_is_b ? p.m_normalWorldOnB : -p.m_normalWorldOnB;
+      const btVector3 p_W = object_is_b ? p.getPositionWorldOnB() : p.getPositionWorldOnA();
+      SimContact c;
+      c.link = static_cast<HandLink>(link);
+      c.p_OC = X_OW * FromBt(p_W);
+      c.n_O = -(X_OW.linear() * FromBt(n_outward_W)).normalized();
+      c.normal_force_n = p.getAppliedImpulse() / h_;
+      c.distance_m = distance;
+      scan.contacts.push_back(c);
+      scan.link_touching[static_cast<std::size_t>(link)] = true;
+    }
+  }
+  scan.count = static_cast<int>(scan.contacts.size());
+  scan.links =
+      static_cast<int>(std::count(scan.link_touching.begin(), scan.link_touching.end(), true));
+  return scan;
+}
+
+Eigen::Isometry3d TrialWorld::ObjectPose() const {
+  return FromBt(object_->getWorldTransform()) * X_BO_;
+}
+Eigen::Vector3d TrialWorld::ObjectCentre() const {
+  return FromBt(object_->getWorldTransform().getOrigin());
+}
+Eigen::Vector3d TrialWorld::ObjectVelocity() const {
+  return FromBt(object_->getLinearVelocity());
+}
+Eigen::Vector3d TrialWorld::ObjectAngularVelocity() const {
+  return FromBt(object_->getAngularVelocity());
+}
+bool TrialWorld::ObjectFinite() const {
+  const btTransform& X = object_->getWorldTransform();
+  return FromBt(X.getOrigin()).allFinite() && FromBt(X.getBasis()).allFinite() &&
+         ObjectVelocity().allFinite() && ObjectAngularVelocity().allFinite();
+}
+
+}  // namespace graspd::sim::detail
