@@ -6,11 +6,17 @@
 // No exception leaves a handler: every job is wrapped and an escaped exception becomes INTERNAL.
 #pragma once
 
+#include <functional>
 #include <memory>
 
 #include "graspd/v1/grasp_service.grpc.pb.h"
 #include "server/plugin/registry.h"
 #include "server/service/auth.h"
+#include "server/service/evaluate_reactor.h"
+#include "server/service/evaluation.h"
+#include "server/service/hand_models.h"
+#include "server/service/object_store.h"
+#include "server/service/planning.h"
 #include "server/service/server_config.h"
 #include "server/service/worker_pool.h"
 
@@ -19,7 +25,7 @@ namespace graspd::service {
 class GraspServiceImpl final : public graspd::v1::GraspService::CallbackService {
  public:
   GraspServiceImpl(const ServerConfig& config, const plugin::PluginRegistry& registry,
-                   WorkerPool& pool);
+                   const HandModels& hands, ObjectStore& objects, WorkerPool& pool);
 
   grpc::ServerUnaryReactor* ListPlugins(grpc::CallbackServerContext* context,
                                         const v1::ListPluginsRequest* request,
@@ -37,10 +43,32 @@ class GraspServiceImpl final : public graspd::v1::GraspService::CallbackService 
                                               v1::GetHandKinematicsResponse* response) override;
 
  private:
+  // Queues `work` (returning the call's status) on the pool and finishes the call with it;
+  // RESOURCE_EXHAUSTED at once when the queue is full.
+  grpc::ServerUnaryReactor* RunOnPool(grpc::CallbackServerContext* context,
+                                      std::function<grpc::Status()> work);
+  ObjectLimits object_limits() const;
+  // Runs every style on the object (resolved or built here, on a worker).
+  grpc::Status RunPlanning(const grpc::CallbackServerContext& context,
+                           const v1::PlanGraspsRequest& request,
+                           const hand::BarrettHandModel& model,
+                           const std::vector<PreparedStyle>& styles, double friction,
+                           v1::PlanGraspsResponse& response);
+  // Plans with every style and runs a trial per candidate, pushing events; returns the status
+  // the call ends with.
+  grpc::Status RunEvaluation(const grpc::CallbackServerContext& context,
+                             const v1::EvaluateGraspsRequest& request,
+                             const hand::BarrettHandModel& model,
+                             const std::vector<PreparedStyle>& styles,
+                             const EvaluationSettings& settings, EvaluateStream& stream);
+
   const ServerConfig& config_;
   const plugin::PluginRegistry& registry_;
+  const HandModels& hands_;
+  ObjectStore& objects_;
   WorkerPool& pool_;
   TokenCheck token_check_;
+  SimHands sim_hands_;
 };
 
 }  // namespace graspd::service

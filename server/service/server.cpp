@@ -29,7 +29,9 @@ absl::StatusOr<std::unique_ptr<GraspdServer>> GraspdServer::Start(ServerConfig c
   if (!credentials.ok()) return credentials.status();
 
   self->pool_ = std::make_unique<WorkerPool>(c.workers, c.queue_capacity);
-  self->service_ = std::make_unique<GraspServiceImpl>(self->config_, self->registry_, *self->pool_);
+  self->objects_ = std::make_unique<ObjectStore>(c.object_cache_bytes);
+  self->service_ = std::make_unique<GraspServiceImpl>(self->config_, self->registry_, self->hands_,
+                                                      *self->objects_, *self->pool_);
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();

@@ -15,6 +15,7 @@
 #include "absl/status/statusor.h"
 #include "server/plugin/registry.h"
 #include "server/service/grasp_service.h"
+#include "server/service/hand_models.h"
 #include "server/service/server_config.h"
 #include "server/service/worker_pool.h"
 
@@ -38,6 +39,8 @@ class GraspdServer {
   GraspdServer() = default;
   ServerConfig config_;
   plugin::PluginRegistry registry_;
+  HandModels hands_;
+  std::unique_ptr<ObjectStore> objects_;
   std::unique_ptr<WorkerPool> pool_;
   std::unique_ptr<GraspServiceImpl> service_;
   std::unique_ptr<grpc::Server> server_;
