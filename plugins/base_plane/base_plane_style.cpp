@@ -124,17 +124,9 @@ plugin::StyleResult BasePlaneStyle::Plan(const plugin::StyleRequest& request) co
   const geometry::ObjectModel& object = *request.object;
   const plugin::OptionValues& o = request.options;
   const Settings settings = ReadSettings(o);
+  if (auto refusal = RefuseTrivialRequest(request, "nothing for the palm to rest on"))
+    return *refusal;
   plugin::StyleResult empty;
-  if (request.max_candidates <= 0) {
-    empty.reason_if_empty = "max_candidates is 0";
-    return empty;
-  }
-  if (object.surface_area_m2() <= 0.0) {
-    empty.reason_if_empty =
-        "the object has no surface (a point, like the paper's particle): nothing for the palm "
-        "to rest on";
-    return empty;
-  }
 
   const Eigen::Vector3d centre = EquilibriumCentre(object, false);
   const Eigen::Matrix3d& R_OP = object.principal_axes().R_OP;

@@ -127,4 +127,19 @@ plugin::StyleResult Finalise(std::vector<PendingCandidate> pending, int max_cand
   return result;
 }
 
+std::optional<plugin::StyleResult> RefuseTrivialRequest(const plugin::StyleRequest& request,
+                                                        std::string_view no_surface_consequence) {
+  plugin::StyleResult empty;
+  if (request.max_candidates <= 0) {
+    empty.reason_if_empty = "max_candidates is 0";
+    return empty;
+  }
+  if (request.object->surface_area_m2() <= 0.0) {
+    empty.reason_if_empty = Cat("the object has no surface (a point, like the paper's particle): ",
+                                no_surface_consequence);
+    return empty;
+  }
+  return std::nullopt;
+}
+
 }  // namespace graspd::styles

@@ -22,6 +22,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -131,5 +132,11 @@ void ApplyCollisionCheck(const plugin::StyleRequest& request, const CommonSettin
 // Ranks as the header says. `why_none` is the reason when `pending` is empty.
 plugin::StyleResult Finalise(std::vector<PendingCandidate> pending, int max_candidates,
                              std::string why_none);
+
+// The answer to a request no style can work on: max_candidates 0, or an object without a
+// surface (the paper's particle). `no_surface_consequence` ends the sentence for the style
+// ("nothing to squeeze"). nullopt when the style should plan.
+std::optional<plugin::StyleResult> RefuseTrivialRequest(const plugin::StyleRequest& request,
+                                                        std::string_view no_surface_consequence);
 
 }  // namespace graspd::styles

@@ -29,16 +29,8 @@ plugin::StyleResult ParallelStyle::Plan(const plugin::StyleRequest& request) con
   const geometry::ObjectModel& object = *request.object;
   const plugin::OptionValues& o = request.options;
   const CommonSettings settings = ReadCommonSettings(o);
+  if (auto refusal = RefuseTrivialRequest(request, "nothing to squeeze")) return *refusal;
   plugin::StyleResult empty;
-  if (request.max_candidates <= 0) {
-    empty.reason_if_empty = "max_candidates is 0";
-    return empty;
-  }
-  if (object.surface_area_m2() <= 0.0) {
-    empty.reason_if_empty =
-        "the object has no surface (a point, like the paper's particle): nothing to squeeze";
-    return empty;
-  }
 
   ParallelSearchOptions search;
   search.axis_O = object.principal_axes().R_OP.col(0).normalized();

@@ -43,17 +43,10 @@ plugin::StyleResult ThreePointStyle::Plan(const plugin::StyleRequest& request) c
   const geometry::ObjectModel& object = *request.object;
   const plugin::OptionValues& o = request.options;
   const CommonSettings settings = ReadCommonSettings(o);
+  if (auto refusal =
+          RefuseTrivialRequest(request, "there are no normals for fingertips to push along"))
+    return *refusal;
   plugin::StyleResult empty;
-  if (request.max_candidates <= 0) {
-    empty.reason_if_empty = "max_candidates is 0";
-    return empty;
-  }
-  if (object.surface_area_m2() <= 0.0) {
-    empty.reason_if_empty =
-        "the object has no surface (a point, like the paper's particle): there are no normals "
-        "for fingertips to push along";
-    return empty;
-  }
 
   geometry::SamplingOptions sampling;
   sampling.count = static_cast<int>(o.Integer("sample_count"));
