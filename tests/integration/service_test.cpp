@@ -121,7 +121,7 @@ TEST_F(GraspdService, EveryRpcServes) {
     if (p.name() == "graspd.test.good_style") {
       found = true;
       EXPECT_EQ(p.kind(), v1::PLUGIN_KIND_GRASP_STYLE);
-      ASSERT_EQ(p.options_size(), 2);
+      ASSERT_EQ(p.options_size(), 3);
     }
   }
   EXPECT_TRUE(found);
@@ -482,7 +482,8 @@ TEST(GraspdLimits, FullQueueAnswersResourceExhausted) {
       v1::EvaluateGraspsRequest r;
       *r.mutable_object() = Cylinder();
       *r.add_styles() = Style("graspd.test.good_style");
-      (*r.mutable_styles(0)->mutable_options())["count"].set_integer(5);
+      // Each call holds the one worker for 0.5 s, so the burst must overflow.
+      (*r.mutable_styles(0)->mutable_options())["delay_s"].set_number(0.5);
       std::vector<v1::EvaluateGraspsEvent> events;
       return Evaluate(*stub, r, &events);
     }));
@@ -612,12 +613,13 @@ TEST(GraspdLifecycle, SigtermDrainsInFlightWork) {
     v1::EvaluateGraspsRequest r;
     *r.mutable_object() = Cylinder();
     *r.add_styles() = Style("graspd.test.good_style");
-    (*r.mutable_styles(0)->mutable_options())["count"].set_integer(5);
+    // Still planning when SIGTERM arrives: the drain must let it finish.
+    (*r.mutable_styles(0)->mutable_options())["delay_s"].set_number(1.0);
     std::vector<v1::EvaluateGraspsEvent> events;
     grpc::Status status = Evaluate(*stub, r, &events);
     return std::make_pair(status, events.empty() ? false : events.back().has_done());
   });
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ASSERT_EQ(kill(server->pid(), SIGTERM), 0);
   const auto [status, finished] = call.get();
   EXPECT_TRUE(status.ok()) << status.error_message();

@@ -43,7 +43,7 @@ TEST(PluginRegistry, LoadsGoodPlugins) {
   ASSERT_TRUE(style.ok()) << style.status();
   EXPECT_EQ(style->version, "1.2.3");
   EXPECT_EQ(style->kind, GraspdPluginKind::kGraspStyle);
-  EXPECT_EQ(style->options.size(), 2u);
+  EXPECT_EQ(style->options.size(), 3u);
   EXPECT_EQ(registry.Find("graspd.test.good_controller")->kind, GraspdPluginKind::kController);
 }
 
