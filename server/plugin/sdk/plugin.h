@@ -44,61 +44,56 @@ constexpr std::uint64_t SdkFingerprint() {
 
 }  // namespace graspd::plugin
 
+// The descriptor and the exported entry point both plugin macros below share; not for direct
+// use. The four factory arguments are the style and controller create/destroy functions, null
+// for the kind the plugin is not.
+#define GRASPD_DETAIL_PLUGIN_ENTRY(kind, name, version, summary, options, create_style,  \
+                                   destroy_style, create_controller, destroy_controller) \
+  namespace {                                                                            \
+  const GraspdPluginDescriptor kGraspdDescriptor = {                                     \
+      kGraspdPluginAbiVersion,                                                           \
+      sizeof(GraspdPluginDescriptor),                                                    \
+      ::graspd::plugin::SdkFingerprint(),                                                \
+      name,                                                                              \
+      version,                                                                           \
+      summary,                                                                           \
+      kind,                                                                              \
+      std::size(options) == 0 ? nullptr : std::data(options),                            \
+      static_cast<std::uint32_t>(std::size(options)),                                    \
+      create_style,                                                                      \
+      destroy_style,                                                                     \
+      create_controller,                                                                 \
+      destroy_controller};                                                               \
+  }                                                                                      \
+  GRASPD_PLUGIN_EXPORT const GraspdPluginDescriptor* graspd_plugin_descriptor() {        \
+    return &kGraspdDescriptor;                                                           \
+  }
+
 // Defines the entry point of a grasp-style plugin.
 //   GRASPD_GRASP_STYLE_PLUGIN(MyStyle, "graspd.style.my_style", "1.0.0", "one line", kMyOptions)
 // where MyStyle derives from graspd::plugin::GraspStyle and is default-constructible, and
 // kMyOptions is a static array of graspd::plugin::OptionSpec (or `kNoOptions`).
-#define GRASPD_GRASP_STYLE_PLUGIN(Class, name, version, summary, options)         \
-  namespace {                                                                     \
-  ::graspd::plugin::GraspStyle* GraspdCreateStyle() {                             \
-    return new Class();                                                           \
-  }                                                                               \
-  void GraspdDestroyStyle(::graspd::plugin::GraspStyle* style) {                  \
-    delete style;                                                                 \
-  }                                                                               \
-  const GraspdPluginDescriptor kGraspdDescriptor = {                              \
-      kGraspdPluginAbiVersion,                                                    \
-      sizeof(GraspdPluginDescriptor),                                             \
-      ::graspd::plugin::SdkFingerprint(),                                         \
-      name,                                                                       \
-      version,                                                                    \
-      summary,                                                                    \
-      GraspdPluginKind::kGraspStyle,                                              \
-      std::size(options) == 0 ? nullptr : std::data(options),                     \
-      static_cast<std::uint32_t>(std::size(options)),                             \
-      &GraspdCreateStyle,                                                         \
-      &GraspdDestroyStyle,                                                        \
-      nullptr,                                                                    \
-      nullptr};                                                                   \
-  }                                                                               \
-  GRASPD_PLUGIN_EXPORT const GraspdPluginDescriptor* graspd_plugin_descriptor() { \
-    return &kGraspdDescriptor;                                                    \
-  }
+#define GRASPD_GRASP_STYLE_PLUGIN(Class, name, version, summary, options)                    \
+  namespace {                                                                                \
+  ::graspd::plugin::GraspStyle* GraspdCreateStyle() {                                        \
+    return new Class();                                                                      \
+  }                                                                                          \
+  void GraspdDestroyStyle(::graspd::plugin::GraspStyle* style) {                             \
+    delete style;                                                                            \
+  }                                                                                          \
+  }                                                                                          \
+  GRASPD_DETAIL_PLUGIN_ENTRY(GraspdPluginKind::kGraspStyle, name, version, summary, options, \
+                             &GraspdCreateStyle, &GraspdDestroyStyle, nullptr, nullptr)
 
 // Defines the entry point of a controller plugin; see GRASPD_GRASP_STYLE_PLUGIN.
-#define GRASPD_CONTROLLER_PLUGIN(Class, name, version, summary, options)          \
-  namespace {                                                                     \
-  ::graspd::plugin::Controller* GraspdCreateController() {                        \
-    return new Class();                                                           \
-  }                                                                               \
-  void GraspdDestroyController(::graspd::plugin::Controller* c) {                 \
-    delete c;                                                                     \
-  }                                                                               \
-  const GraspdPluginDescriptor kGraspdDescriptor = {                              \
-      kGraspdPluginAbiVersion,                                                    \
-      sizeof(GraspdPluginDescriptor),                                             \
-      ::graspd::plugin::SdkFingerprint(),                                         \
-      name,                                                                       \
-      version,                                                                    \
-      summary,                                                                    \
-      GraspdPluginKind::kController,                                              \
-      std::size(options) == 0 ? nullptr : std::data(options),                     \
-      static_cast<std::uint32_t>(std::size(options)),                             \
-      nullptr,                                                                    \
-      nullptr,                                                                    \
-      &GraspdCreateController,                                                    \
-      &GraspdDestroyController};                                                  \
-  }                                                                               \
-  GRASPD_PLUGIN_EXPORT const GraspdPluginDescriptor* graspd_plugin_descriptor() { \
-    return &kGraspdDescriptor;                                                    \
-  }
+#define GRASPD_CONTROLLER_PLUGIN(Class, name, version, summary, options)                     \
+  namespace {                                                                                \
+  ::graspd::plugin::Controller* GraspdCreateController() {                                   \
+    return new Class();                                                                      \
+  }                                                                                          \
+  void GraspdDestroyController(::graspd::plugin::Controller* c) {                            \
+    delete c;                                                                                \
+  }                                                                                          \
+  }                                                                                          \
+  GRASPD_DETAIL_PLUGIN_ENTRY(GraspdPluginKind::kController, name, version, summary, options, \
+                             nullptr, nullptr, &GraspdCreateController, &GraspdDestroyController)
