@@ -11,20 +11,6 @@ namespace {
 
 using graspd::Cat;
 
-const char* TypeName(OptionType type) {
-  switch (type) {
-    case OptionType::kDouble:
-      return "number";
-    case OptionType::kInteger:
-      return "integer";
-    case OptionType::kBool:
-      return "boolean";
-    case OptionType::kString:
-      return "string";
-  }
-  return "unknown";
-}
-
 bool IsSnakeCase(std::string_view name) {
   if (name.empty() || name[0] < 'a' || name[0] > 'z') return false;
   for (char c : name)
@@ -50,7 +36,7 @@ absl::StatusOr<OptionValue> Coerce(std::string_view plugin, const OptionSpec& sp
       } else if (const std::int64_t* i = std::get_if<std::int64_t>(&value)) {
         v = static_cast<double>(*i);
       } else {
-        return bad(Cat("must be a ", TypeName(spec.type)));
+        return bad(Cat("must be a ", OptionTypeName(spec.type)));
       }
       if (!std::isfinite(v)) return bad("must be finite");
       if (v < spec.min || v > spec.max) return bad(Cat("must lie in ", RangeText(spec)));
@@ -75,11 +61,11 @@ absl::StatusOr<OptionValue> Coerce(std::string_view plugin, const OptionSpec& sp
     }
     case OptionType::kBool:
       if (!std::holds_alternative<bool>(value))
-        return bad(Cat("must be a ", TypeName(spec.type), " (true or false)"));
+        return bad(Cat("must be a ", OptionTypeName(spec.type), " (true or false)"));
       return value;
     case OptionType::kString:
       if (!std::holds_alternative<std::string>(value)) {
-        return bad(Cat("must be a ", TypeName(spec.type)));
+        return bad(Cat("must be a ", OptionTypeName(spec.type)));
       }
       if (std::get<std::string>(value).size() > 4096) return bad("longer than 4096 bytes");
       return value;
@@ -102,6 +88,20 @@ OptionValue DefaultOf(const OptionSpec& spec) {
 }
 
 }  // namespace
+
+const char* OptionTypeName(OptionType type) {
+  switch (type) {
+    case OptionType::kDouble:
+      return "number";
+    case OptionType::kInteger:
+      return "integer";
+    case OptionType::kBool:
+      return "boolean";
+    case OptionType::kString:
+      return "string";
+  }
+  return "unknown";
+}
 
 std::string DescribeValue(const OptionValue& value) {
   struct Visitor {

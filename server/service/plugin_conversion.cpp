@@ -4,23 +4,6 @@
 #include "server/common/strings.h"
 
 namespace graspd::service {
-namespace {
-
-const char* TypeName(plugin::OptionType type) {
-  switch (type) {
-    case plugin::OptionType::kDouble:
-      return "number";
-    case plugin::OptionType::kInteger:
-      return "integer";
-    case plugin::OptionType::kBool:
-      return "boolean";
-    case plugin::OptionType::kString:
-      return "string";
-  }
-  return "unknown";
-}
-
-}  // namespace
 
 v1::PluginDescription ToProto(const plugin::PluginInfo& info) {
   v1::PluginDescription out;
@@ -32,7 +15,7 @@ v1::PluginDescription ToProto(const plugin::PluginInfo& info) {
   for (const plugin::OptionSpec& spec : info.options) {
     v1::OptionDescription* o = out.add_options();
     o->set_name(spec.name);
-    o->set_type(TypeName(spec.type));
+    o->set_type(plugin::OptionTypeName(spec.type));
     o->set_unit(spec.unit);
     o->set_description(spec.description);
     switch (spec.type) {

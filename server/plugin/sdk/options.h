@@ -69,4 +69,7 @@ absl::Status CheckOptionSpecs(std::span<const OptionSpec> specs);
 
 std::string DescribeValue(const OptionValue& value);
 
+// "number", "integer", "boolean", "string": the names messages and ListPlugins use.
+const char* OptionTypeName(OptionType type);
+
 }  // namespace graspd::plugin
