@@ -6,7 +6,12 @@ set -euo pipefail
 root=$1
 shift
 list="$root/docker/runtime-packages.txt"
-mapfile -t declared < <(sed -e 's/#.*//' -e 's/[[:space:]]//g' "$list" | grep -v '^$')
+# A lookup table, not `printf | grep -q`: under pipefail grep's early exit can SIGPIPE printf
+# and make a listed package look missing.
+declare -A declared=()
+while read -r name; do
+  [ -n "$name" ] && declared["$name"]=1
+done < <(sed -e 's/#.*//' -e 's/[[:space:]]//g' "$list")
 missing=()
 checked=0
 for binary in "$@"; do
@@ -23,7 +28,7 @@ for binary in "$@"; do
       continue
     fi
     checked=$((checked + 1))
-    if ! printf '%s\n' "${declared[@]}" | grep -qx "$package"; then
+    if [ -z "${declared[$package]:-}" ]; then
       missing+=("$package (for $(basename "$library"), needed by $(basename "$binary"))")
     fi
   done < <(ldd "$binary" | awk '/=> \// {print $3} /^\t\/lib/ {print $1}')
