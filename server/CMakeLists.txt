@@ -1,6 +1,6 @@
 # The parts of graspd, bottom of the stack first. A part is added once its folder has a
 # CMakeLists.txt, so the tree builds at every stage of its growth.
-foreach(part common cga hand geometry metrics sim vision plugin service)
+foreach(part common cga hand geometry metrics sim kinematic vision plugin service)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt")
     add_subdirectory(${part})
   endif()

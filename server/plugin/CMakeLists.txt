@@ -6,13 +6,16 @@ graspd_library(graspd_plugin
 
 # graspd_plugin_module(NAME SOURCES ... [DEPS ...] [OUTPUT_DIRECTORY dir])
 # A plugin .so. By default it lands in ${CMAKE_BINARY_DIR}/plugins, the directory a locally
-# built graspd loads from.
+# built graspd loads from, and joins graspd_all_plugins (which building graspd builds too);
+# test plugins name their own directory and stay out of it.
+add_custom_target(graspd_all_plugins)
 function(graspd_plugin_module name)
   cmake_parse_arguments(ARG "" "OUTPUT_DIRECTORY" "SOURCES;DEPS" ${ARGN})
+  add_library(${name} MODULE ${ARG_SOURCES})
   if(NOT ARG_OUTPUT_DIRECTORY)
     set(ARG_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/plugins")
+    add_dependencies(graspd_all_plugins ${name})
   endif()
-  add_library(${name} MODULE ${ARG_SOURCES})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} graspd_plugin_sdk graspd_warnings
                         graspd_sanitizers)
