@@ -1,0 +1,77 @@
+// graspd/server/vision/image.h: an 8-bit image as a plain value, and its PNG/JPEG codecs.
+//
+// What. Image is what crosses the boundary of server/vision: the service, the Servo RPC and
+// the controllers see this struct, never OpenCV (which stays inside server/vision's .cpp).
+// Layout: row-major, channels interleaved, no row padding, so
+//   data.size() == width * height * channels and pixel (x, y) channel c is
+//   data[(y * width + x) * channels + c].
+// channels is 1 (grey or a mask) or 3 (BGR, OpenCV's order). Pixel (0, 0) is the top-left
+// pixel; integer pixel coordinates are pixel centres (formats/stereo-stream.md).
+// Masks (segmentation.h) are 1-channel Images: 0 background, 255 object, grey levels in
+// between are the fraction of the pixel the object covers (anti-aliased edges, sub-pixel).
+//
+// Errors: every function that reads outside input returns absl::Status naming the field,
+// the value and the rule; nothing here throws.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+
+namespace graspd::vision {
+
+struct Image {
+  int width = 0;
+  int height = 0;
+  int channels = 0;                // 1 (grey, mask) or 3 (BGR)
+  std::vector<std::uint8_t> data;  // width * height * channels bytes, row-major, interleaved
+
+  bool empty() const { return data.empty(); }
+  std::size_t index(int x, int y, int c = 0) const {
+    return (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
+            static_cast<std::size_t>(x)) *
+               static_cast<std::size_t>(channels) +
+           static_cast<std::size_t>(c);
+  }
+  std::uint8_t at(int x, int y, int c = 0) const { return data[index(x, y, c)]; }
+  std::uint8_t& at(int x, int y, int c = 0) { return data[index(x, y, c)]; }
+};
+
+// Largest side accepted from outside input (pixels): keeps a hostile header from allocating.
+inline constexpr int kMaxImageSide = 16384;
+
+// A width x height image with every byte set to `fill`.
+// @throws std::invalid_argument if a size is outside [1, kMaxImageSide] or channels not 1 or 3.
+Image MakeImage(int width, int height, int channels, std::uint8_t fill = 0);
+
+// OK iff sizes are in [1, kMaxImageSide], channels is 1 or 3 and data.size() matches.
+// `field` names the image in the message (e.g. "frame 3 left").
+absl::Status ValidateImage(const Image& image, std::string_view field = "image");
+
+// Copies a raw interleaved buffer after checking that it holds exactly
+// width * height * channels bytes.
+absl::StatusOr<Image> WrapRawImage(int width, int height, int channels,
+                                   std::span<const std::uint8_t> bytes,
+                                   std::string_view field = "image");
+
+// PNG or JPEG bytes (8-bit grey, BGR or BGRA; alpha is dropped) to an Image.
+// InvalidArgument if the bytes are empty, not a PNG/JPEG, or undecodable.
+absl::StatusOr<Image> DecodeImage(std::string_view bytes, std::string_view field = "image");
+
+// Lossless PNG bytes of a valid image.
+absl::StatusOr<std::string> EncodePng(const Image& image);
+
+// Files: the format comes from the extension on writing (.png recommended, lossless).
+absl::StatusOr<Image> ReadImageFile(const std::filesystem::path& path);
+absl::Status WriteImageFile(const std::filesystem::path& path, const Image& image);
+
+// A 1-channel copy: BGR to grey by OpenCV's weights (0.114 B + 0.587 G + 0.299 R).
+Image ToGrey(const Image& image);
+
+}  // namespace graspd::vision
