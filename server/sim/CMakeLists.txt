@@ -11,6 +11,9 @@ graspd_library(graspd_sim
   SOURCES
     hand_articulation.cpp
     power_grasp.cpp
+    servo_approach.cpp
+    servo_pose_source.cpp
+    servo_world.cpp
     sim_object.cpp
     sim_settings.cpp
     trial.cpp

@@ -1,7 +1,9 @@
 // graspd/server/sim/sim_object.cpp: body frame, mass and collision shape of an object.
 #include "server/sim/sim_object.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <variant>
 
 #include "server/common/check.h"
@@ -63,9 +65,109 @@ std::vector<Eigen::Vector3d> InBodyFrame(const std::vector<Eigen::Vector3d>& p_O
   return out;
 }
 
+// The deepest any vertex of `points` lies inside the convex polyhedron `hull` (m): 0 when all
+// of them are on its boundary.
+double DeepestInside(const std::vector<Eigen::Vector3d>& points,
+                     const geometry::TriangleMesh& hull) {
+  std::vector<Eigen::Vector3d> normals;
+  std::vector<double> offsets;
+  for (std::size_t t = 0; t < hull.triangles.size(); ++t) {
+    const Eigen::Vector3d n = geometry::TriangleAreaVector(hull, t);
+    if (n.norm() == 0.0) continue;
+    normals.push_back(n.normalized());
+    offsets.push_back(normals.back().dot(hull.corner(t, 0)));
+  }
+  double deepest = 0.0;
+  for (const Eigen::Vector3d& p : points) {
+    double depth = std::numeric_limits<double>::infinity();  // to the nearest face plane
+    for (std::size_t f = 0; f < normals.size(); ++f)
+      depth = std::min(depth, offsets[f] - normals[f].dot(p));
+    deepest = std::max(deepest, depth);
+  }
+  return deepest;
+}
+
+// The hull's width across its thinnest face direction (m): about zero for a flat patch, whose
+// hull is a sliver however the computer rounds it.
+double ThinnestWidth(const geometry::TriangleMesh& hull) {
+  double width = std::numeric_limits<double>::infinity();
+  for (std::size_t t = 0; t < hull.triangles.size(); ++t) {
+    const Eigen::Vector3d n = geometry::TriangleAreaVector(hull, t);
+    if (n.norm() == 0.0) continue;
+    const Eigen::Vector3d u = n.normalized();
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const Eigen::Vector3d& v : hull.vertices) {
+      lo = std::min(lo, u.dot(v));
+      hi = std::max(hi, u.dot(v));
+    }
+    width = std::min(width, hi - lo);
+  }
+  return std::isfinite(width) ? width : 0.0;
+}
+
 }  // namespace
 
+SolidSupport SimulationSolid(const geometry::ObjectModel& object) {
+  SolidSupport out;
+  if (object.is_closed()) {
+    out.simulable = true;
+    out.volume_m3 = object.volume_m3();
+    out.description = "the closed object itself";
+    return out;
+  }
+  const std::vector<Eigen::Vector3d>& points = object.planning_mesh().vertices;
+  const double diagonal = object.bounding_box().diagonal();
+  const geometry::TriangleMesh hull = detail::ConvexHullMesh(points);
+  const double volume = hull.triangles.empty() ? 0.0 : geometry::MeshVolumeIntegrals(hull).measure;
+  if (!(diagonal > 0.0) || hull.triangles.empty() ||
+      !(ThinnestWidth(hull) > kMinHullWidthRatio * diagonal)) {
+    out.description = Cat("the open surface '", object.name(),
+                          "' encloses no volume (a point, a curve or a flat patch): no solid to "
+                          "simulate");
+    return out;
+  }
+  const double deepest = DeepestInside(points, hull);
+  if (deepest > kSurfaceOnHullTolerance * diagonal) {
+    out.description = Cat("the open surface '", object.name(),
+                          "' is not convex: its convex hull would fill ", deepest * 1000.0,
+                          " mm of space the surface does not bound, so it is no faithful solid");
+    return out;
+  }
+  out.simulable = true;
+  out.approximated = true;
+  out.volume_m3 = volume;
+  out.description =
+      Cat("the convex hull of the open surface '", object.name(),
+          "': the surface closed by flat faces across its open boundary (", volume, " m^3)");
+  return out;
+}
+
 SimObject::~SimObject() = default;
+
+std::shared_ptr<const SimObject> SimObject::CreateFromHull(std::shared_ptr<SimObject> out) {
+  const geometry::ObjectModel& object = *out->object_;
+  const SolidSupport solid = SimulationSolid(object);
+  GRASPD_CHECK_ARG(solid.simulable, Cat("SimObject::Create: ", solid.description));
+  const geometry::TriangleMesh hull = detail::ConvexHullMesh(object.planning_mesh().vertices);
+  out->mass_ =
+      geometry::MassFromTotalMass(geometry::MeshVolumeIntegrals(hull), out->options_.mass_kg);
+  const geometry::PrincipalAxes axes =
+      geometry::ComputePrincipalAxes(out->mass_.I_Cm_O, out->mass_.p_OCm);
+  out->X_OB_ = Eigen::Isometry3d::Identity();
+  out->X_OB_.linear() = axes.R_OP;
+  out->X_OB_.translation() = axes.p_OP;
+  out->inertia_B_ = axes.moments;
+  out->approximated_ = true;
+  const std::vector<Eigen::Vector3d> points = detail::ReduceHull(
+      InBodyFrame(hull.vertices, out->X_OB_.inverse()), out->options_.max_hull_vertices);
+  const int n = static_cast<int>(points.size());
+  out->shape_ =
+      std::make_unique<detail::ObjectShape>(detail::MakeHullShape(points, out->options_.margin_m),
+                                            std::vector<std::unique_ptr<btCollisionShape>>{}, 1, n);
+  out->description_ = Cat("convex hull of the open surface (", n,
+                          " vertices): an approximation, the surface closed by flat faces");
+  return out;
+}
 
 int SimObject::piece_count() const {
   return shape_->pieces();
@@ -77,14 +179,11 @@ int SimObject::hull_vertex_count() const {
 std::shared_ptr<const SimObject> SimObject::Create(
     std::shared_ptr<const geometry::ObjectModel> object, const SimObjectOptions& options) {
   GRASPD_CHECK_ARG(object != nullptr, "SimObject::Create: object is null");
-  GRASPD_CHECK_ARG(object->is_closed(),
-                   Cat("SimObject::Create: object '", object->name(),
-                       "' is not closed: it has no volume, hence no mass, to simulate"));
   ValidateOptions(options);
-
   std::shared_ptr<SimObject> out(new SimObject());
   out->object_ = object;
   out->options_ = options;
+  if (!object->is_closed()) return CreateFromHull(std::move(out));
   out->mass_ = object->MassFromTotalMass(options.mass_kg);
 
   const auto* primitive = dynamic_cast<const geometry::PrimitiveObject*>(object.get());

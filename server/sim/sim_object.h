@@ -17,6 +17,12 @@
 //                        piece a hull as above, as a compound shape;
 //        kAuto           the hull when the object is nearly convex (solid volume / hull volume
 //                        >= auto_convexity_threshold), else the decomposition.
+//      open surfaces  (a parametric surface without volume, e.g. the paper's Table 1 cylinder)
+//                  the convex hull of the planning mesh, when it is a faithful solid
+//                  (SimulationSolid below): the surface lies on the hull's boundary and the
+//                  hull only closes it with flat faces (a tube's caps, an arc's chord). Mass
+//                  and inertia are then the hull's at uniform density, and
+//                  collision_description says that the solid is an approximation.
 // Margins are at most 1 mm (checked): Bullet's default (4 cm) would fatten small objects.
 //
 // Friction is per body and per trial (TrialRequest); Bullet combines a pair by multiplying the
@@ -53,10 +59,28 @@ struct SimObjectOptions {
   double margin_m = 0.0005;
 };
 
+// Whether and as what `object` can be simulated. Closed objects: as themselves. Open surfaces:
+// as the convex hull of their planning mesh when that hull is a faithful solid - it has a
+// volume (not flat: its width across every face direction exceeds kMinHullWidthRatio of the
+// bounding-box diagonal) and every vertex of the surface lies on its boundary (within
+// kSurfaceOnHullTolerance of the diagonal: a convex surface, whose hull only adds flat faces
+// across its open boundary). No solid for a particle, a plane, a saddle or an open cup: the
+// hull would invent material where the surface has none, or there is no volume at all.
+struct SolidSupport {
+  bool simulable = false;
+  bool approximated = false;  // an open surface closed by its convex hull
+  double volume_m3 = 0.0;     // of the solid that is simulated
+  std::string description;    // what is simulated, or why nothing can be
+};
+inline constexpr double kMinHullWidthRatio = 1e-3;
+inline constexpr double kSurfaceOnHullTolerance = 1e-3;
+SolidSupport SimulationSolid(const geometry::ObjectModel& object);
+
 class SimObject {
  public:
-  // @throws std::invalid_argument if `object` is null or not closed (no volume, no mass), or an
-  //         option is out of range (the message names it).
+  // @throws std::invalid_argument if `object` is null or has no solid to simulate
+  //         (SimulationSolid: the message says why), or an option is out of range (the message
+  //         names it).
   // @throws std::runtime_error if the convex decomposition fails.
   static std::shared_ptr<const SimObject> Create(
       std::shared_ptr<const geometry::ObjectModel> object, const SimObjectOptions& options = {});
@@ -75,13 +99,18 @@ class SimObject {
   int hull_vertex_count() const;
   // Solid volume / convex hull volume of the planning mesh (1 for primitives).
   double convexity() const { return convexity_; }
-  // "cylinder (exact)", "convex hull (96 vertices)", "HACD decomposition (7 pieces, ...)".
+  // "cylinder (exact)", "convex hull (96 vertices)", "HACD decomposition (7 pieces, ...)",
+  // "convex hull of the open surface (...)".
   const std::string& collision_description() const { return description_; }
+  // The object is an open surface simulated as its convex hull (SimulationSolid).
+  bool approximated_solid() const { return approximated_; }
 
   const detail::ObjectShape& shape() const { return *shape_; }
 
  private:
   SimObject() = default;
+  // An open surface as its convex hull (SimulationSolid), into `out` (object and options set).
+  static std::shared_ptr<const SimObject> CreateFromHull(std::shared_ptr<SimObject> out);
 
   std::shared_ptr<const geometry::ObjectModel> object_;
   SimObjectOptions options_;
@@ -89,6 +118,7 @@ class SimObject {
   Eigen::Isometry3d X_OB_ = Eigen::Isometry3d::Identity();
   Eigen::Vector3d inertia_B_ = Eigen::Vector3d::Zero();
   double convexity_ = 1.0;
+  bool approximated_ = false;
   std::string description_;
   std::unique_ptr<detail::ObjectShape> shape_;
 };

@@ -41,6 +41,7 @@ void ValidateHandDriveSettings(const HandDriveSettings& d) {
   CheckNonNegative(d.distal_torque_nm, "HandDriveSettings", "distal_torque_nm");
   CheckNonNegative(d.spread_torque_nm, "HandDriveSettings", "spread_torque_nm");
   CheckNonNegative(d.hold_torque_nm, "HandDriveSettings", "hold_torque_nm");
+  CheckNonNegative(d.lock_torque_nm, "HandDriveSettings", "lock_torque_nm");
   CheckPositive(d.stall_speed_rad_s, "HandDriveSettings", "stall_speed_rad_s");
   CheckPositive(d.stall_time_s, "HandDriveSettings", "stall_time_s");
   CheckPositive(d.breakaway_time_s, "HandDriveSettings", "breakaway_time_s");

@@ -52,8 +52,20 @@
 //    not move it.
 //  * hold_torque_nm = 20: how much torque a worm holds a joint at rest with (a finger that does
 //    not close, a proximal link after breakaway): the self-locking worm, bounded so that no
-//    force in the simulation is unbounded. A closing finger resists back-driving with its
-//    motor's torque limit only.
+//    force in the simulation is unbounded.
+//  * self_locking = true: a closing finger is not back-driven either. The worm self-locks
+//    whether the motor turns or not (Barrett: the fingers are non-backdrivable), so a load on
+//    the finger does not open it again past the angle the motor has reached; the motor still
+//    closes it further when the object gives way. lock_torque_nm = 2: the most torque the
+//    locked worm of a closing finger resists, the finger's rated load (as proximal_torque_nm).
+//    tests/sim/campaign_test.cpp (230 lift trials, three styles and the power grasp) held
+//    136 / 135 / 134 objects with 2 / 5 / 20 N m, and 2-3 trials ended unstable (a link 20 mm
+//    inside a light or wedged object) where the back-drivable drive had none; without
+//    self-locking it held 69 (parallel 0 of 60, three-point 8 of 66). Without it
+//    the finger yields at its clutch torque (0.75 N m): a fingertip grasp, which presses
+//    through the distal links and never breaks away, let the object push the fingers open as
+//    soon as the lift loaded it (the three-point and parallel styles dropped almost every
+//    object). false restores that back-drivable drive, for comparison.
 //  * Stall: a finger is stalled when both its joints turn slower than stall_speed_rad_s for
 //    stall_time_s; breakaway needs the proximal link in contact with the object, turning
 //    slower than stall_speed_rad_s, with the J2 motor at or above torque_switch_nm for
@@ -79,6 +91,8 @@ struct HandDriveSettings {
   double distal_torque_nm = 1.0;
   double spread_torque_nm = 5.0;
   double hold_torque_nm = 20.0;
+  bool self_locking = true;
+  double lock_torque_nm = 2.0;
   double stall_speed_rad_s = 0.05;
   double stall_time_s = 0.05;
   double breakaway_time_s = 0.02;

@@ -39,6 +39,7 @@ std::string NonFiniteInput(const TrialRequest& r) {
   if (!r.X_WO.matrix().allFinite()) return "X_WO";
   if (!std::isfinite(r.object_friction)) return "object_friction";
   if (!std::isfinite(r.hand_friction)) return "hand_friction";
+  if (!std::isfinite(r.torsional_friction_m)) return "torsional_friction_m";
   if (!std::isfinite(r.object_pose_noise.position_m)) return "object_pose_noise.position_m";
   if (!std::isfinite(r.object_pose_noise.rotation_rad)) return "object_pose_noise.rotation_rad";
   return {};
@@ -54,6 +55,9 @@ void ValidateRequest(const TrialRequest& r) {
                    Cat("TrialRequest.object_friction = ", r.object_friction, ": must be >= 0"));
   GRASPD_CHECK_ARG(!(r.hand_friction < 0.0),
                    Cat("TrialRequest.hand_friction = ", r.hand_friction, ": must be >= 0"));
+  GRASPD_CHECK_ARG(
+      !(r.torsional_friction_m < 0.0),
+      Cat("TrialRequest.torsional_friction_m = ", r.torsional_friction_m, ": must be >= 0"));
   GRASPD_CHECK_ARG(
       !(r.object_pose_noise.position_m < 0.0) && !(r.object_pose_noise.rotation_rad < 0.0),
       "TrialRequest.object_pose_noise: position_m and rotation_rad must be >= 0");
@@ -429,10 +433,14 @@ bool TrialRunner::RunPhase(int index) {
     result_.metrics.peak_penetration_m =
         std::max(result_.metrics.peak_penetration_m, scan.max_penetration_m);
     if (scan.max_penetration_m > t_.max_penetration_m) {
+      HandLink deepest = HandLink::kPalm;
+      for (const SimContact& c : scan.contacts) {
+        if (-c.distance_m >= scan.max_penetration_m) deepest = c.link;
+      }
       Fail(Outcome::kUnstable, index,
            Cat("simulation unstable in ", summary.kind, " (phase ", index, ") at t = ", time_,
-               " s: a hand link is ", scan.max_penetration_m * kMm, " mm inside the object (limit ",
-               t_.max_penetration_m * kMm, " mm)"));
+               " s: the ", HandLinkName(deepest), " is ", scan.max_penetration_m * kMm,
+               " mm inside the object (limit ", t_.max_penetration_m * kMm, " mm)"));
       result_.phases.push_back(summary);
       return false;
     }
@@ -543,6 +551,10 @@ TrialResult TrialRunner::Run() {
     result_.reason =
         Cat("held through every phase: at most ", result_.metrics.slip_distance_m * kMm, " mm and ",
             result_.metrics.slip_rotation_rad * kDeg, " deg relative to the palm");
+  }
+  // The reason tells what was simulated when the object is not itself a solid.
+  if (r_.object->approximated_solid()) {
+    result_.reason += Cat(" [simulated as the ", r_.object->collision_description(), "]");
   }
   result_.metrics.final_state = world_->hand().State();
   result_.simulated_time_s = time_;

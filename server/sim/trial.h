@@ -15,6 +15,13 @@
 // multibody's kinematic base, moved along the protocol's path with the matching velocity. Friction:
 // hand_friction on every hand link, object_friction on the object; Bullet's combined coefficient
 // for the pair is their product (so hand_friction = 1 makes object_friction the Coulomb mu).
+// Torsional friction (soft fingers): a contact also resists spinning about its normal up to
+// mu * torsional_friction_m * f_n (Bullet's spinning friction, the product of
+// torsional_friction_m on the hand and object_friction on the object). Rigid boxes against a
+// sphere or a cylinder touch at a point or along a line, which alone cannot resist that spin,
+// so a two-finger pinch would let the object pivot about the line between the fingertips; the
+// BH8's pads are not points. Default 3 mm: 2/3 of a ~5 mm pad contact radius (uniform
+// pressure over a disc of radius a gives 2/3 mu a f_n).
 // Restitution 0.
 //
 // Frames (server/common/frames.h): W world with +z up (gravity along -z_W unless a Gravity
@@ -149,6 +156,8 @@ struct TrialMetrics {
 
 struct TrialResult {
   Outcome outcome = Outcome::kHeld;
+  // Why; for an open surface simulated as its hull (sim_object.h) it ends with
+  // " [simulated as the convex hull of the open surface ...]".
   std::string reason;
   int failed_phase = -1;
   double failure_time_s = kNotMeasured;
@@ -174,6 +183,7 @@ struct TrialRequest {
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
   double object_friction = 0.5;
   double hand_friction = 1.0;
+  double torsional_friction_m = 0.003;
   SolverSettings solver;
   HandDriveSettings drive;
   TrajectoryOptions trajectory;

@@ -1,7 +1,16 @@
-# Tests of server/sim. The campaign test reads the YCB meshes of ../shared/datasets.
+# Tests of server/sim. The campaign and Table 1 tests read the YCB meshes of ../shared/datasets
+# and the style plugins of the build; the campaign over every style is labelled `long` (a few
+# minutes on two cores) so that a quick run can leave it out: ctest -LE long.
 graspd_test(sim_articulation_test SOURCES hand_articulation_test.cpp DEPS graspd_sim)
 graspd_test(sim_object_test SOURCES sim_object_test.cpp DEPS graspd_sim LABELS dataset)
-graspd_test(sim_campaign_test SOURCES campaign_test.cpp DEPS graspd_sim LABELS dataset)
+graspd_test(sim_campaign_test SOURCES campaign_test.cpp DEPS graspd_sim graspd_plugin
+            LABELS dataset long)
+target_compile_definitions(sim_campaign_test PRIVATE GRASPD_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins")
+add_dependencies(sim_campaign_test graspd_all_plugins)
+graspd_test(sim_table1_trial_test SOURCES table1_trial_test.cpp DEPS graspd_sim graspd_plugin)
+target_compile_definitions(sim_table1_trial_test
+                           PRIVATE GRASPD_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins")
+add_dependencies(sim_table1_trial_test graspd_all_plugins)
 graspd_test(sim_trial_physics_test SOURCES trial_physics_test.cpp DEPS graspd_sim)
 graspd_test(sim_trial_robustness_test SOURCES trial_robustness_test.cpp DEPS graspd_sim)
 graspd_test(sim_trial_protocol_test SOURCES trial_protocol_test.cpp DEPS graspd_sim)

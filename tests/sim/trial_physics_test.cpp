@@ -19,6 +19,9 @@ constexpr double kLengthM = 0.12;
 constexpr double kMassKg = 0.3;
 // The hand's rated load, 2 kg per finger (Barrett): three fingers hold about 6 kg.
 constexpr double kFarAboveLoadLimitKg = 20.0;
+// How far above the top cap the palm stands in the fingertip grasp: the proximal links clear
+// the cylinder, the distal ones reach its side.
+constexpr double kFingertipStandOffM = 0.06;
 
 const std::shared_ptr<const SimHand>& Hand() {
   static const std::shared_ptr<const SimHand> hand =
@@ -126,6 +129,42 @@ TEST(TrialPhysicsTest, Gravity6AndTugRunEveryDirection) {
   const TrialResult t = RunTrial(Cylinder(0.5, TugProtocol(1.0)));
   EXPECT_TRUE(Held(t)) << t.reason;
   EXPECT_EQ(t.phases.size(), 9u);
+}
+
+// The real BH8 holds a 7 cm cylinder in a three-finger fingertip grasp from above: the palm
+// stands off the top cap and only the distal links close on the side. The worm drives are not
+// back-drivable, so the lift's load does not push the fingers open (sim_settings.h,
+// self_locking); with a back-drivable drive the same grasp loses the object.
+TEST(TrialPhysicsTest, FingertipGraspFromAboveHoldsTheCylinder) {
+  PowerGraspOptions above;
+  above.approach_O = -Eigen::Vector3d::UnitZ();
+  above.clearance_m = kFingertipStandOffM;
+  TrialRequest r =
+      Request(geometry::Cylinder{kRadiusM, kLengthM}, kMassKg, 0.8, LiftProtocol(), above);
+  r.trajectory.rate_hz = 60.0;
+  const TrialResult locked = RunTrial(r);
+  EXPECT_TRUE(Held(locked)) << locked.reason;
+  EXPECT_EQ(locked.metrics.closing_contact_links, 3);  // the three fingertips
+  for (const SimContact& c : locked.closing_contacts) {
+    EXPECT_TRUE(c.link == HandLink::kF1Distal || c.link == HandLink::kF2Distal ||
+                c.link == HandLink::kF3Distal)
+        << HandLinkName(c.link) << " touches: not a fingertip grasp";
+  }
+  // No finger opened after closing by more than the worm's play (2 mrad) and the solver's give.
+  const double closed_at = locked.metrics.closing_time_s + locked.phases.front().end_s;
+  std::array<double, 3> at_close{};
+  for (const TrajectorySample& s : locked.trajectory.samples) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (s.t_s <= closed_at + 1e-9) {
+        at_close[k] = s.proximal_rad[k];
+      } else {
+        EXPECT_GT(s.proximal_rad[k], at_close[k] - 0.01) << "F" << k + 1 << " at " << s.t_s;
+      }
+    }
+  }
+  r.drive.self_locking = false;
+  const TrialResult backdriven = RunTrial(r);
+  EXPECT_FALSE(Held(backdriven)) << backdriven.reason;
 }
 
 }  // namespace

@@ -211,6 +211,12 @@ TEST(TrialRobustnessTest, MalformedRequestsThrow) {
   r = CylinderRequest();
   r.grasp.preshape_proximal_rad[1] = 3.0;
   ExpectThrowsNaming(r, "proximal");
+  r = CylinderRequest();
+  r.torsional_friction_m = -0.001;
+  ExpectThrowsNaming(r, "torsional_friction_m");
+  r = CylinderRequest();
+  r.drive.lock_torque_nm = -1.0;
+  ExpectThrowsNaming(r, "lock_torque_nm");
 }
 
 }  // namespace

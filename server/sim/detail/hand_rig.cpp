@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include "server/common/check.h"
 #include "server/sim/sim_hand.h"
@@ -16,6 +17,12 @@ constexpr int kMirrorLink = 3;  // F2 knuckle
 constexpr std::array<int, 3> kProximalLink = {1, 4, 6};
 // Spread servo: the position error corrected per step (a stiff but not ringing servo).
 constexpr double kSpreadServoErp = 0.2;
+// The worm's play (rad): the ratchet holds a driven joint this far behind the angle it reached,
+// so that the solver's jitter about a still joint creates no limit row (each costs an
+// articulated-body pass per step); 2 mrad is 0.3 mm at a fingertip.
+constexpr double kWormBacklash = 2e-3;
+// The upper bound of a ratchet, which has none (rad): far beyond any joint's range.
+constexpr double kNoUpperBound = 1e3;
 // A joint at its upper limit within this counts as there (rad).
 constexpr double kAtLimitTolerance = 1e-3;
 
@@ -104,16 +111,29 @@ std::unique_ptr<btMultiBody> BuildHandMultiBody(const HandArticulation& hand,
 }
 
 template <typename T>
-T* HandRig::Add(std::unique_ptr<T> constraint) {
+T* HandRig::Add(std::unique_ptr<T> constraint, bool in_world) {
   T* raw = constraint.get();
-  world_->addMultiBodyConstraint(raw);
+  if (in_world) Attach(raw);
   constraints_.push_back(std::move(constraint));
   return raw;
 }
 
+void HandRig::Attach(btMultiBodyConstraint* constraint) {
+  world_->addMultiBodyConstraint(constraint);
+  in_world_.push_back(constraint);
+}
+
+void HandRig::Detach(btMultiBodyConstraint* constraint) {
+  const auto it = std::find(in_world_.begin(), in_world_.end(), constraint);
+  if (it == in_world_.end()) return;
+  world_->removeMultiBodyConstraint(constraint);
+  in_world_.erase(it);
+}
+
 HandRig::HandRig(const SimHand& hand, const HandDriveSettings& drive, const SolverSettings& solver,
                  btMultiBodyDynamicsWorld* world, const hand::HandState& initial,
-                 const Eigen::Isometry3d& X_WH, double friction, int group, int mask)
+                 const Eigen::Isometry3d& X_WH, double friction, double torsional_friction_m,
+                 int group, int mask)
     : hand_(hand.articulation()), drive_(drive), h_(solver.time_step_s), world_(world) {
   body_ = BuildHandMultiBody(hand_, initial, X_WH);
   world_->addMultiBody(body_.get());
@@ -123,7 +143,7 @@ HandRig::HandRig(const SimHand& hand, const HandDriveSettings& drive, const Solv
     collider->setFriction(friction);
     collider->setRestitution(0.0);
     collider->setRollingFriction(0.0);
-    collider->setSpinningFriction(0.0);
+    collider->setSpinningFriction(torsional_friction_m);  // times the object's mu (trial.h)
     collider->setUserIndex(i + 1);
     collider->setActivationState(DISABLE_DEACTIVATION);
     world_->addCollisionObject(collider.get(), group, mask);
@@ -168,7 +188,10 @@ HandRig::HandRig(const SimHand& hand, const HandDriveSettings& drive, const Solv
     // At rest the worm holds the finger (velocity 0 up to hold_torque_nm).
     f.proximal_motor = Add(std::make_unique<btMultiBodyJointMotor>(body_.get(), f.proximal, 0.0,
                                                                    drive_.hold_torque_nm * h_));
-    f.distal_motor = Add(std::make_unique<btMultiBodyJointMotor>(body_.get(), f.distal, 0.0, 0.0));
+    // The distal motor drives J3 after breakaway only; until then it stays out of the world (a
+    // row with no impulse still costs the solver its setup, an articulated-body pass per step).
+    f.distal_motor = Add(std::make_unique<btMultiBodyJointMotor>(body_.get(), f.distal, 0.0, 0.0),
+                         /*in_world=*/false);
     auto coupling = std::make_unique<btMultiBodyGearConstraint>(
         body_.get(), f.distal, body_.get(), f.proximal, btVector3(0, 0, 0), btVector3(0, 0, 0),
         btMatrix3x3::getIdentity(), btMatrix3x3::getIdentity());
@@ -182,12 +205,21 @@ HandRig::HandRig(const SimHand& hand, const HandDriveSettings& drive, const Solv
     f.distal_limit = Add(std::make_unique<btMultiBodyJointLimitConstraint>(
         body_.get(), f.distal, limits.distal_lower, limits.distal_upper));
     f.distal_limit->setMaxAppliedImpulse(hold);
+    // The self-locking worm (Ratchet): a lower bound that follows the driven joint up, with no
+    // upper bound of its own (the joint stops above are the limits').
+    for (const auto& [lock, link, lower] :
+         {std::tuple{&f.proximal_lock, f.proximal, limits.proximal_lower},
+          std::tuple{&f.distal_lock, f.distal, limits.distal_lower}}) {
+      *lock = Add(std::make_unique<btMultiBodyJointLimitConstraint>(body_.get(), link, lower,
+                                                                    kNoUpperBound));
+      (*lock)->setMaxAppliedImpulse(drive_.lock_torque_nm * h_);
+    }
   }
 }
 
 HandRig::~HandRig() {
-  for (auto it = constraints_.rbegin(); it != constraints_.rend(); ++it) {
-    world_->removeMultiBodyConstraint(it->get());
+  for (auto it = in_world_.rbegin(); it != in_world_.rend(); ++it) {
+    world_->removeMultiBodyConstraint(*it);
   }
   for (auto it = colliders_.rbegin(); it != colliders_.rend(); ++it) {
     world_->removeCollisionObject(it->get());
@@ -224,14 +256,15 @@ void HandRig::Break(int k) {
   Finger& f = fingers_[static_cast<std::size_t>(k)];
   f.broken = true;
   // The clutch free-wheels: no motor torque reaches J2 any more, and its worm holds the
-  // proximal link where it is (velocity 0 up to hold_torque_nm). The gear is released (Bullet
-  // skips a constraint with no impulse).
-  f.coupling->setMaxAppliedImpulse(0.0);
+  // proximal link where it is (velocity 0 up to hold_torque_nm). The gear is released: taken
+  // out of the world, as the distal motor comes in.
+  Detach(f.coupling);
   f.proximal_motor->setVelocityTarget(0.0, 1.0);
   f.proximal_motor->setMaxAppliedImpulse(drive_.hold_torque_nm * h_);
   const hand::Drivetrain& d = hand_.model().drivetrain();
   f.distal_motor->setVelocityTarget(f.speed * d.proximal_ratio / d.distal_drive_ratio, 1.0);
   f.distal_motor->setMaxAppliedImpulse(drive_.distal_torque_nm * h_);
+  Attach(f.distal_motor);
 }
 
 void HandRig::UpdateDrive(double dt, const std::array<bool, 3>& proximal_contact,
@@ -249,6 +282,7 @@ void HandRig::UpdateDrive(double dt, const std::array<bool, 3>& proximal_contact
     if (stalled && !f.stalled) events.push_back({DriveEvent::Kind::kStall, k});
     f.stalled = stalled;
 
+    if (drive_.self_locking) Ratchet(f);
     if (f.broken) continue;
     const double torque = f.proximal_motor->getAppliedImpulse(0) / h_;
     const bool blocked =
@@ -263,6 +297,16 @@ void HandRig::UpdateDrive(double dt, const std::array<bool, 3>& proximal_contact
       events.push_back({DriveEvent::Kind::kBreakaway, k});
     }
   }
+}
+
+void HandRig::Ratchet(Finger& f) {
+  // The joint the motor drives may close further but not open: its limit's lower bound follows
+  // it up (a limit row exists only when the joint is at or below the bound, so a finger that
+  // keeps closing costs the solver nothing). Coupled, that joint is J2 (J3 follows by the
+  // gear); after breakaway J3 (J2 is held by its worm).
+  btMultiBodyJointLimitConstraint* limit = f.broken ? f.distal_lock : f.proximal_lock;
+  const int link = f.broken ? f.distal : f.proximal;
+  limit->setLowerBound(std::max(limit->getLowerBound(), body_->getJointPos(link) - kWormBacklash));
 }
 
 bool HandRig::AllClosingStalled() const {

@@ -20,6 +20,9 @@
 //    holds it in place (velocity 0 up to hold_torque_nm), and a velocity motor on J3 closes it
 //    at the post-breakaway rate (4/3 of J2's coupled speed: 1/93.75 against 1/375 per motor
 //    radian) with distal_torque_nm.
+// Self-locking (drive.self_locking): the worm cannot be back-driven, so a closing finger's
+// driven joint never opens again under load - its limit's lower bound is ratcheted up to the
+// joint angle at every control step (a one-sided limit of its own, up to lock_torque_nm).
 // Joint limits are the model's, as Bullet limit constraints. Spread: a position servo on F1's
 // knuckle (spread_torque_nm) and a gear F2 = F1 (ratio -1), the one spread motor driving both
 // in mirror. Every torque is bounded (an impulse limit per step), so is every force.
@@ -71,7 +74,8 @@ class HandRig {
  public:
   HandRig(const SimHand& hand, const HandDriveSettings& drive, const SolverSettings& solver,
           btMultiBodyDynamicsWorld* world, const hand::HandState& initial,
-          const Eigen::Isometry3d& X_WH, double friction, int group, int mask);
+          const Eigen::Isometry3d& X_WH, double friction, double torsional_friction_m, int group,
+          int mask);
   ~HandRig();
   HandRig(const HandRig&) = delete;
   HandRig& operator=(const HandRig&) = delete;
@@ -108,11 +112,17 @@ class HandRig {
     btMultiBodyGearConstraint* coupling = nullptr;
     btMultiBodyJointLimitConstraint* proximal_limit = nullptr;
     btMultiBodyJointLimitConstraint* distal_limit = nullptr;
+    btMultiBodyJointLimitConstraint* proximal_lock = nullptr;  // the worm's ratchets
+    btMultiBodyJointLimitConstraint* distal_lock = nullptr;
   };
 
   void Break(int k);
+  void Ratchet(Finger& f);
+  // Owns `constraint`; adds it to the world unless in_world is false (Attach does it later).
   template <typename T>
-  T* Add(std::unique_ptr<T> constraint);
+  T* Add(std::unique_ptr<T> constraint, bool in_world = true);
+  void Attach(btMultiBodyConstraint* constraint);
+  void Detach(btMultiBodyConstraint* constraint);
 
   const HandArticulation& hand_;
   HandDriveSettings drive_;
@@ -121,6 +131,7 @@ class HandRig {
   std::unique_ptr<btMultiBody> body_;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders_;
   std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints_;
+  std::vector<btMultiBodyConstraint*> in_world_;  // those of constraints_ in the world, in order
   std::array<Finger, 3> fingers_;
   btAlignedObjectArray<btQuaternion> world_to_local_;  // forward-kinematics scratch
   btAlignedObjectArray<btVector3> local_origin_;

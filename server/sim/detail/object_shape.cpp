@@ -95,6 +95,37 @@ double ConvexHullVolume(const std::vector<Eigen::Vector3d>& points) {
   return std::abs(six_volume) / 6.0;
 }
 
+geometry::TriangleMesh ConvexHullMesh(const std::vector<Eigen::Vector3d>& points) {
+  Hull hull(points);
+  const btConvexHullComputer& c = hull.computer;
+  geometry::TriangleMesh mesh;
+  if (c.vertices.size() < 4) return mesh;
+  for (int i = 0; i < c.vertices.size(); ++i)
+    mesh.vertices.push_back(FromBt(c.vertices[i]));
+  double six_volume = 0.0;
+  const Eigen::Vector3d& ref = mesh.vertices.front();
+  for (int f = 0; f < c.faces.size(); ++f) {
+    const btConvexHullComputer::Edge* start = &c.edges[c.faces[f]];
+    const int a = start->getSourceVertex();
+    const btConvexHullComputer::Edge* e = start->getNextEdgeOfFace();
+    while (e->getTargetVertex() != a) {
+      const geometry::Triangle t = {a, e->getSourceVertex(), e->getTargetVertex()};
+      const Eigen::Vector3d u = mesh.vertices[static_cast<std::size_t>(t[0])] - ref;
+      const Eigen::Vector3d v = mesh.vertices[static_cast<std::size_t>(t[1])] - ref;
+      const Eigen::Vector3d w = mesh.vertices[static_cast<std::size_t>(t[2])] - ref;
+      six_volume += u.dot(v.cross(w));
+      mesh.triangles.push_back(t);
+      e = e->getNextEdgeOfFace();
+    }
+  }
+  if (six_volume == 0.0) return {};
+  if (six_volume < 0.0) {  // the computer's faces turn the other way: make them outward
+    for (geometry::Triangle& t : mesh.triangles)
+      std::swap(t[1], t[2]);
+  }
+  return mesh;
+}
+
 std::vector<Eigen::Vector3d> ReduceHull(const std::vector<Eigen::Vector3d>& points,
                                         int max_vertices) {
   std::vector<Eigen::Vector3d> hull = ConvexHullVertices(points);

@@ -38,6 +38,9 @@ class ObjectShape {
 std::vector<Eigen::Vector3d> ConvexHullVertices(const std::vector<Eigen::Vector3d>& points);
 // Volume of the convex hull of `points` (m^3).
 double ConvexHullVolume(const std::vector<Eigen::Vector3d>& points);
+// The convex hull of `points` as a closed triangle mesh (faces fanned), outward-oriented;
+// empty when the hull is flat or has fewer than four vertices.
+geometry::TriangleMesh ConvexHullMesh(const std::vector<Eigen::Vector3d>& points);
 // At most max_vertices points of the hull of `points`: the hull itself when small enough,
 // else the support points along the densest Fibonacci set of directions that yields no more
 // than max_vertices distinct points. Deterministic.

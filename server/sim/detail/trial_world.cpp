@@ -45,8 +45,9 @@ TrialWorld::TrialWorld(const TrialRequest& r, const hand::HandState& initial,
   info.m_restitution = 0.0;
   info.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_USE_2_FRICTION_DIRECTIONS;
 
-  hand_ = std::make_unique<HandRig>(*r.hand, r.drive, r.solver, world_.get(), initial, X_WH,
-                                    r.hand_friction, kHandGroup, kObjectGroup);
+  hand_ =
+      std::make_unique<HandRig>(*r.hand, r.drive, r.solver, world_.get(), initial, X_WH,
+                                r.hand_friction, r.torsional_friction_m, kHandGroup, kObjectGroup);
 
   const SimObject& object = *r.object;
   btRigidBody::btRigidBodyConstructionInfo body_info(
@@ -54,7 +55,7 @@ TrialWorld::TrialWorld(const TrialRequest& r, const hand::HandState& initial,
   body_info.m_friction = r.object_friction;
   body_info.m_restitution = 0.0;
   body_info.m_rollingFriction = 0.0;
-  body_info.m_spinningFriction = 0.0;
+  body_info.m_spinningFriction = r.object_friction;  // times the hand's torsional_friction_m
   body_info.m_linearDamping = 0.0;
   body_info.m_angularDamping = 0.0;
   body_info.m_startWorldTransform = ToBt(Eigen::Isometry3d(X_WO * object.X_OB()));
