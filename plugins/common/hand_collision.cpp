@@ -6,6 +6,7 @@
 
 #include "server/common/strings.h"
 #include "server/hand/kinematics.h"
+#include "server/kinematic/hand_clearance.h"
 
 namespace graspd::styles {
 namespace {
@@ -81,6 +82,40 @@ HandCollision CheckHandCollision(const geometry::ObjectModel& object,
   }
   probe.result.colliding = probe.result.deepest_m < -options.tolerance_m;
   return probe.result;
+}
+
+struct ApproachChecker::Parts {
+  std::shared_ptr<const kinematic::KinematicHand> hand;
+  std::shared_ptr<const kinematic::CollisionObject> object;
+};
+
+ApproachChecker::ApproachChecker(const geometry::ObjectModel& object,
+                                 const hand::BarrettHandModel& model)
+    : parts_(std::make_unique<Parts>()) {
+  parts_->hand = kinematic::KinematicHand::Create(model);
+  // Non-owning: the request owns the object for longer than the checker lives.
+  parts_->object = kinematic::CollisionObject::Create(
+      std::shared_ptr<const geometry::ObjectModel>(std::shared_ptr<void>(), &object));
+}
+
+ApproachChecker::~ApproachChecker() = default;
+
+HandCollision ApproachChecker::Check(double spread_rad, const Eigen::Isometry3d& X_OH,
+                                     const HandCollisionOptions& options) const {
+  hand::HandState open;
+  open.spread = spread_rad;
+  kinematic::ClearanceOptions clearance;
+  clearance.compute_distance = false;  // overlap and depth only: microseconds on a mesh
+  clearance.links[static_cast<std::size_t>(kinematic::HandLink::kPalm)] = options.check_palm;
+  const kinematic::HandClearance c =
+      kinematic::ComputeHandClearance(*parts_->hand, *parts_->object, open, X_OH, clearance);
+  HandCollision out;
+  if (c.colliding) {
+    out.deepest_m = -c.penetration_m;
+    out.where = std::string(kinematic::HandLinkName(c.deepest_link));
+  }
+  out.colliding = c.colliding && c.penetration_m > options.tolerance_m;
+  return out;
 }
 
 }  // namespace graspd::styles

@@ -11,10 +11,23 @@
 // simulator has the real one). Points farther from the bounding sphere's centre than its
 // radius cannot be inside and skip the distance query.
 //
+// The exact check, ApproachChecker: the hand's real link solids (server/kinematic: the
+// simulator's boxes and palm cylinder, as FCL shapes) against the object's exact FCL geometry
+// (primitives) or its full-resolution mesh tree, for the approach pose - the palm at X_OH with
+// the fingers open at the candidate's spread, where the hand must get before it closes. A
+// candidate collides when a link overlaps the object deeper than the tolerance (FCL's signed
+// depth for primitives; for meshes the deepest of 27 points of the link inside the solid, a
+// lower bound: server/kinematic/hand_clearance.h). It costs about 2 us per candidate on a
+// primitive and 3 us on a 65k-triangle scan with the palm 2 mm from it (bench/kinematic), plus
+// the depth of overlapping links, after building the object's tree once per checker (tens of
+// milliseconds on such a scan). The point check above stays for the
+// final joint state, where the pads rest on the surface and the solids would touch anyway.
+//
 // Frames and units: O object, H palm; metres. Thread-safe.
 #pragma once
 
 #include <Eigen/Geometry>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -46,5 +59,25 @@ HandCollision CheckHandCollision(const geometry::ObjectModel& object,
 // The palm-disk sample points in H (centre first), as CheckHandCollision uses them.
 std::vector<Eigen::Vector3d> PalmDiskPoints_H(const hand::BarrettHandModel& model, int rings,
                                               int points_per_ring);
+
+// The exact approach check (see the header comment). Build one per planning request: it keeps
+// a reference to `object` and `model`, which must outlive it.
+class ApproachChecker {
+ public:
+  // @throws std::invalid_argument if the object has no surface triangles.
+  ApproachChecker(const geometry::ObjectModel& object, const hand::BarrettHandModel& model);
+  ~ApproachChecker();
+  ApproachChecker(const ApproachChecker&) = delete;
+  ApproachChecker& operator=(const ApproachChecker&) = delete;
+
+  // The open hand (proximal and distal joints 0, `spread_rad`) at X_OH. deepest_m is minus the
+  // deepest overlap (0 if none), `where` its link ("palm", "F2 proximal", ...).
+  HandCollision Check(double spread_rad, const Eigen::Isometry3d& X_OH,
+                      const HandCollisionOptions& options = {}) const;
+
+ private:
+  struct Parts;
+  std::unique_ptr<Parts> parts_;
+};
 
 }  // namespace graspd::styles

@@ -69,12 +69,8 @@ v1::ContactLink LinkOf(sim::HandLink link, std::string* part) {
 }  // namespace
 
 absl::StatusOr<EvaluationSettings> PrepareEvaluation(const v1::EvaluateGraspsRequest& request) {
-  if (request.mode() == v1::EVALUATION_MODE_KINEMATIC) {
-    return absl::UnimplementedError(
-        "mode = EVALUATION_MODE_KINEMATIC: kinematic closure with collision checks is not in "
-        "this build yet; use EVALUATION_MODE_PHYSICS");
-  }
   EvaluationSettings out;
+  out.kinematic = request.mode() == v1::EVALUATION_MODE_KINEMATIC;
   const v1::TrialProtocol& p = request.protocol();
   try {
     switch (p.kind_case()) {

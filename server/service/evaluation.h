@@ -21,11 +21,14 @@ struct EvaluationSettings {
   double time_step_s = 1.0 / 240.0;
   sim::TrajectoryOptions trajectory;
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  // EVALUATION_MODE_KINEMATIC: each candidate is closed kinematically (kinematic_evaluation.h)
+  // instead of simulated; only `friction` (for the metrics) of the protocol matters then.
+  bool kinematic = false;
 };
 
 // Checks and converts the request's protocol, thresholds, friction, time step, trajectory
-// bounds and object pose. InvalidArgument naming the field; Unimplemented for the kinematic
-// mode, which needs the kinematic closure this build does not have yet.
+// bounds and object pose (validated in both modes, so a request is valid or not whatever its
+// mode). InvalidArgument naming the field.
 absl::StatusOr<EvaluationSettings> PrepareEvaluation(const v1::EvaluateGraspsRequest& request);
 
 // One simulated hand per preset, built on first use and shared by every trial.
