@@ -67,7 +67,8 @@ std::string FindGraspdBinary(const std::string& explicit_path) {
   fs::path self = SelfDirectory();
   if (!self.empty()) {
     tried.push_back(self / "graspd");
-    tried.push_back((self / ".." / "server" / "service" / "graspd").lexically_normal());
+    // The build tree: build/client/graspctl and build/server/graspd (server/CMakeLists.txt).
+    tried.push_back((self / ".." / "server" / "graspd").lexically_normal());
   }
   for (const fs::path& candidate : tried) {
     if (IsExecutable(candidate)) return candidate.string();

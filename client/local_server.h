@@ -30,7 +30,7 @@ struct LocalServerOptions {
 };
 
 // The graspd executable: `explicit_path` if given, else $GRASPD_BINARY, else `graspd` next to
-// this executable, else ../server/service/graspd from it (the build tree), else graspd on PATH.
+// this executable, else ../server/graspd from it (the build tree), else graspd on PATH.
 // @throws CommandError(kExitLocalServer) listing the places tried.
 std::string FindGraspdBinary(const std::string& explicit_path);
 

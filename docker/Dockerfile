@@ -5,6 +5,8 @@
 #
 #   docker build -f docker/Dockerfile -t graspd .
 #   docker run --rm -p 50051:50051 -v $PWD/token:/run/secrets/graspd_token:ro graspd
+# /results belongs to the graspd user, so a fresh volume mounted there (compose, a campaign run
+# with `--entrypoint /opt/graspd/bin/graspctl`) is writable without root.
 
 FROM debian:12 AS build
 WORKDIR /src
@@ -21,11 +23,13 @@ RUN apt-get update \
  && sed -e 's/#.*//' -e '/^[[:space:]]*$/d' /tmp/runtime-packages.txt \
     | xargs apt-get install -y --no-install-recommends \
  && rm -rf /var/lib/apt/lists/* /tmp/runtime-packages.txt \
- && useradd --system --uid 10001 --home-dir /nonexistent --shell /usr/sbin/nologin graspd
+ && useradd --system --uid 10001 --home-dir /nonexistent --shell /usr/sbin/nologin graspd \
+ && install -d -o 10001 -g 10001 /results
 COPY --from=build /opt/graspd /opt/graspd
 COPY docker/graspd.yaml /etc/graspd/graspd.yaml
 USER 10001:10001
-EXPOSE 50051
+# gRPC, and Prometheus GET /metrics (docker/graspd.yaml)
+EXPOSE 50051 9464
 HEALTHCHECK --interval=10s --timeout=3s --start-period=10s --retries=3 \
   CMD ["/opt/graspd/bin/graspctl", "health", "--server", "127.0.0.1:50051", \
        "--token-file", "/run/secrets/graspd_token"]

@@ -1,10 +1,10 @@
 # Several graspd replicas and a campaign that runs across all of them.
 #   echo "$(openssl rand -hex 24)" > docker/secrets/graspd_token
-#   docker compose -f docker/compose.yaml up --build --scale graspd=3 campaign
+#   docker-compose -p graspd -f docker/compose.yaml up --build --scale graspd=3 campaign
+# (or `docker compose`). No top-level `name:`: Debian 12's docker-compose 1.29 refuses it, so the
+# project name is given with -p.
 # The campaign reaches every replica through Docker's DNS name "graspd" (one A record per
 # replica) with gRPC round_robin; results land in the `results` volume (results.sqlite, CSV).
-name: graspd
-
 services:
   graspd:
     build:
@@ -21,6 +21,7 @@ services:
       - graspd_token
     expose:
       - "50051"
+      - "9464"   # Prometheus GET /metrics, on the compose network only
     stop_grace_period: 30s
 
   campaign:

@@ -31,6 +31,7 @@ spec:
               --db "/results/shard-${JOB_COMPLETION_INDEX}.sqlite"
           resources:
             requests: {cpu: 500m, memory: 512Mi}
+            limits: {cpu: "1", memory: 1Gi}
           volumeMounts:
             - {name: results, mountPath: /results}
             - {name: token, mountPath: /run/secrets, readOnly: true}

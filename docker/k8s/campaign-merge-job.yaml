@@ -18,6 +18,9 @@ spec:
             - >-
               exec /opt/graspd/bin/graspctl merge /results/results.sqlite /results/shard-*.sqlite
               && /opt/graspd/bin/graspctl export /results/results.sqlite --csv /results/results.csv
+          resources:
+            requests: {cpu: 250m, memory: 256Mi}
+            limits: {cpu: "1", memory: 1Gi}
           volumeMounts:
             - {name: results, mountPath: /results}
       volumes:

@@ -12,6 +12,10 @@ spec:
   template:
     metadata:
       labels: {app: graspd}
+      annotations:  # for Prometheus' kubernetes_sd "annotation" relabelling convention
+        prometheus.io/scrape: "true"
+        prometheus.io/port: "9464"
+        prometheus.io/path: /metrics
     spec:
       securityContext:
         runAsNonRoot: true
@@ -23,6 +27,7 @@ spec:
           args: ["--config", "/etc/graspd/graspd.yaml"]
           ports:
             - {name: grpc, containerPort: 50051}
+            - {name: metrics, containerPort: 9464}
           readinessProbe:
             grpc: {port: 50051}
             periodSeconds: 5

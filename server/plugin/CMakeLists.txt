@@ -6,8 +6,8 @@ graspd_library(graspd_plugin
 
 # graspd_plugin_module(NAME SOURCES ... [DEPS ...] [OUTPUT_DIRECTORY dir])
 # A plugin .so. By default it lands in ${CMAKE_BINARY_DIR}/plugins, the directory a locally
-# built graspd loads from, and joins graspd_all_plugins (which building graspd builds too);
-# test plugins name their own directory and stay out of it.
+# built graspd loads from, joins graspd_all_plugins (which building graspd builds too) and is
+# installed with the runtime component; test plugins name their own directory and stay out.
 add_custom_target(graspd_all_plugins)
 function(graspd_plugin_module name)
   cmake_parse_arguments(ARG "" "OUTPUT_DIRECTORY" "SOURCES;DEPS" ${ARGN})
@@ -15,6 +15,9 @@ function(graspd_plugin_module name)
   if(NOT ARG_OUTPUT_DIRECTORY)
     set(ARG_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/plugins")
     add_dependencies(graspd_all_plugins ${name})
+    # Shipped plugins install where an installed graspd finds them by default
+    # (<prefix>/bin/graspd -> <prefix>/lib/graspd/plugins, see DefaultPluginDir).
+    install(TARGETS ${name} LIBRARY DESTINATION lib/graspd/plugins COMPONENT runtime)
   endif()
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} graspd_plugin_sdk graspd_warnings

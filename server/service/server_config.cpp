@@ -64,6 +64,10 @@ absl::Status ApplyYaml(const std::filesystem::path& file, ServerConfig& config) 
         config.allow_insecure_remote = v.as<bool>();
       else if (key == "log_level")
         config.log_level = v.as<std::string>();
+      else if (key == "metrics_listen")
+        config.metrics_listen = v.as<std::string>();
+      else if (key == "metrics_allow_remote")
+        config.metrics_allow_remote = v.as<bool>();
       else
         return absl::InvalidArgumentError(Cat("config file ", file.string(), " line ",
                                               entry.first.Mark().line + 1, ": unknown key '", key,
@@ -99,13 +103,16 @@ std::filesystem::path DefaultPluginDir() {
   std::error_code ec;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (ec) return "plugins";
+  // The installed layout first (<prefix>/bin/graspd, <prefix>/lib/graspd/plugins): it is the
+  // most specific name, so a stray "plugins" folder above an install prefix cannot win. Then
+  // the build tree (build/server/graspd, build/plugins) and a plugins folder beside graspd.
+  const std::filesystem::path bin = exe.parent_path();
   for (const auto& candidate :
-       {exe.parent_path().parent_path() / "plugins",
-        exe.parent_path().parent_path().parent_path() / "plugins", exe.parent_path() / "plugins",
-        exe.parent_path().parent_path() / "lib" / "graspd" / "plugins"}) {
+       {bin.parent_path() / "lib" / "graspd" / "plugins", bin.parent_path() / "plugins",
+        bin.parent_path().parent_path() / "plugins", bin / "plugins"}) {
     if (std::filesystem::is_directory(candidate, ec)) return candidate;
   }
-  return exe.parent_path().parent_path() / "plugins";
+  return bin.parent_path() / "plugins";
 }
 
 bool IsLoopbackAddress(const std::string& address) {
@@ -175,6 +182,22 @@ absl::Status ValidateServerConfig(ServerConfig& config) {
       config.log_level != "error") {
     return Bad("log_level", config.log_level, "must be debug, info, warning or error");
   }
+  if (!config.metrics_listen.empty()) {
+    const std::string& m = config.metrics_listen;
+    const auto colon = m.rfind(':');
+    const std::string port = colon == std::string::npos ? "" : m.substr(colon + 1);
+    if (m.rfind("unix:", 0) == 0 || colon == std::string::npos || colon == 0 || port.empty() ||
+        port.find_first_not_of("0123456789") != std::string::npos || port.size() > 5 ||
+        std::stoi(port) > 65535) {
+      return Bad("metrics_listen", m,
+                 "must be host:port with a numeric port (e.g. 127.0.0.1:9464; port 0 picks one)");
+    }
+    if (!IsLoopbackAddress(m) && !config.metrics_allow_remote) {
+      return Bad("metrics_listen", m,
+                 "the metrics endpoint is plain HTTP with no token: serving it beyond loopback "
+                 "needs metrics_allow_remote (--metrics-allow-remote)");
+    }
+  }
   if (config.plugin_dir.empty()) config.plugin_dir = DefaultPluginDir();
   return absl::OkStatus();
 }
@@ -200,6 +223,10 @@ absl::StatusOr<ServerConfig> ParseServerConfig(int argc, const char* const* argv
   auto* insecure = app.add_flag("--allow-insecure-remote", flags.allow_insecure_remote,
                                 "serve beyond loopback without TLS or token");
   auto* level = app.add_option("--log-level", flags.log_level, "debug, info, warning, error");
+  auto* metrics = app.add_option("--metrics-listen", flags.metrics_listen,
+                                 "host:port for Prometheus GET /metrics (default: off)");
+  auto* metrics_remote = app.add_flag("--metrics-allow-remote", flags.metrics_allow_remote,
+                                      "serve metrics beyond loopback (plain HTTP)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
@@ -226,6 +253,8 @@ absl::StatusOr<ServerConfig> ParseServerConfig(int argc, const char* const* argv
   if (token->count()) config.auth_token_file = flags.auth_token_file;
   if (insecure->count()) config.allow_insecure_remote = flags.allow_insecure_remote;
   if (level->count()) config.log_level = flags.log_level;
+  if (metrics->count()) config.metrics_listen = flags.metrics_listen;
+  if (metrics_remote->count()) config.metrics_allow_remote = flags.metrics_allow_remote;
   if (absl::Status s = ValidateServerConfig(config); !s.ok()) return s;
   return config;
 }

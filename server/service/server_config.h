@@ -6,7 +6,9 @@
 // than one that does not start).
 //
 // Safety: a listen address beyond loopback requires TLS or a bearer token unless
-// allow_insecure_remote is set, so a server on a network refuses strangers by default.
+// allow_insecure_remote is set, so a server on a network refuses strangers by default. The
+// metrics endpoint is off by default and, being plain HTTP, stays on loopback unless
+// metrics_allow_remote is set.
 #pragma once
 
 #include <filesystem>
@@ -33,20 +35,25 @@ struct ServerConfig {
   std::string auth_token;                 // read from the file (or GRASPD_AUTH_TOKEN)
   bool allow_insecure_remote = false;
   std::string log_level = "info";
+  // Prometheus endpoint (GET /metrics over HTTP); empty: off. It has no TLS or token, so an
+  // address beyond loopback also needs metrics_allow_remote.
+  std::string metrics_listen;
+  bool metrics_allow_remote = false;
 };
 
 // Parses argv (flags: --config, --listen, --workers, --queue-capacity, --plugin-dir,
 // --max-message-bytes, --object-cache-bytes, --max-mesh-triangles, --grace-period,
 // --tls-cert, --tls-key, --tls-client-ca, --auth-token-file, --allow-insecure-remote,
-// --log-level). Returns InvalidArgument with the reason; `help_text` receives the --help text
-// when asked for (status Cancelled).
+// --log-level, --metrics-listen, --metrics-allow-remote). Returns InvalidArgument with the reason;
+// `help_text` receives the --help text when asked for (status Cancelled).
 absl::StatusOr<ServerConfig> ParseServerConfig(int argc, const char* const* argv,
                                                std::string* help_text);
 
 // Checks a config's values and cross-field rules; reads the token file.
 absl::Status ValidateServerConfig(ServerConfig& config);
 
-// <directory of the executable>/../plugins, where a build tree puts them.
+// The first directory that exists of <exe dir>/../lib/graspd/plugins (an install),
+// <exe dir>/../plugins and <exe dir>/../../plugins (a build tree), <exe dir>/plugins.
 std::filesystem::path DefaultPluginDir();
 
 // Whether host:port names a loopback interface ("127.x", "[::1]", "localhost").

@@ -1,0 +1,79 @@
+// One campaign across three real graspd on loopback ports (graspctl --server A,B,C, gRPC
+// round_robin), one of them killed mid-campaign: the campaign completes, every work item is
+// recorded exactly once, and the two survivors took the load (work_items.endpoint).
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <map>
+
+#include "tests/integration/campaign_harness.h"
+
+namespace graspd::integration {
+namespace {
+
+constexpr int kJobs = 6;  // two calls in flight per server
+
+// The endpoint column's spelling of a server's address ("ipv4:127.0.0.1:PORT").
+std::string EndpointOf(const client::LocalServer& server) {
+  return "ipv4:" + server.address();
+}
+
+std::map<std::string, std::int64_t> ItemsPerEndpoint(const std::string& db) {
+  client::SqliteDatabase database(db, false);
+  client::SqliteStatement select(
+      database, "SELECT endpoint, COUNT(*) FROM work_items WHERE status = 'done' GROUP BY 1");
+  std::map<std::string, std::int64_t> counts;
+  while (select.Step())
+    counts[select.Text(0)] = select.Int(1);
+  return counts;
+}
+
+// Three servers, one killed after a few items: the campaign completes on the other two.
+TEST(CampaignScale, SurvivesOneOfThreeServersKilled) {
+  auto a = StartGraspd(1), b = StartGraspd(1), c = StartGraspd(1);
+  TempDir dir;
+  const std::string db = dir.File("results.sqlite");
+  const std::string servers = a->address() + "," + b->address() + "," + c->address();
+  pid_t client =
+      SpawnGraspctl(dir, CampaignArgs(dir, {"--server", servers, "--jobs", std::to_string(kJobs)}));
+  ASSERT_TRUE(WaitForDone(db, 6, 120.0)) << ReadText(dir.File("stderr.txt"));
+  kill(b->pid(), SIGKILL);
+  // Items that b finished before it died.
+  const std::int64_t b_done_at_kill = ItemsPerEndpoint(db)[EndpointOf(*b)];
+  const std::int64_t done_at_kill = DoneItems(db);
+  Result result = FinishGraspctl(dir, client);
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_LT(done_at_kill, kItems) << "the campaign finished before the kill";
+
+  // Every item exactly once, with all its trials.
+  EXPECT_EQ(DoneItems(db), kItems);
+  EXPECT_EQ(Count(db, "SELECT COUNT(*) FROM work_items"), kItems);
+  EXPECT_EQ(Count(db, "SELECT COUNT(*) FROM results"), kTrials);
+  EXPECT_EQ(Count(db,
+                  "SELECT COUNT(*) FROM work_items w WHERE candidates != (SELECT COUNT(*) "
+                  "FROM results r WHERE r.item_key = w.key)"),
+            0);
+
+  // The load spread: all three served before the kill, the survivors took the rest.
+  std::map<std::string, std::int64_t> per_endpoint = ItemsPerEndpoint(db);
+  std::int64_t total = 0;
+  for (const auto& [endpoint, items] : per_endpoint) {
+    EXPECT_TRUE(endpoint == EndpointOf(*a) || endpoint == EndpointOf(*b) ||
+                endpoint == EndpointOf(*c))
+        << "unknown endpoint " << endpoint;
+    total += items;
+  }
+  EXPECT_EQ(total, kItems);
+  // b can gain only items whose whole stream it had sent before dying and that graspctl was
+  // still recording when the count above was read: at most one per job.
+  EXPECT_GE(per_endpoint[EndpointOf(*b)], b_done_at_kill);
+  EXPECT_LE(per_endpoint[EndpointOf(*b)], b_done_at_kill + kJobs) << "a dead server kept working";
+  EXPECT_GT(per_endpoint[EndpointOf(*a)], 0);
+  EXPECT_GT(per_endpoint[EndpointOf(*c)], 0);
+  EXPECT_EQ(per_endpoint[EndpointOf(*a)] + per_endpoint[EndpointOf(*c)], kItems - b_done_at_kill);
+  // The retries after the kill went to the survivors: some item needed more than one call.
+  EXPECT_GT(Count(db, "SELECT COUNT(*) FROM work_items WHERE attempts > 1"), 0) << result.err;
+}
+
+}  // namespace
+}  // namespace graspd::integration
