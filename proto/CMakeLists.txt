@@ -3,7 +3,7 @@
 set(_proto_dir "${CMAKE_CURRENT_SOURCE_DIR}")
 set(_gen_dir "${CMAKE_CURRENT_BINARY_DIR}/gen")
 file(MAKE_DIRECTORY "${_gen_dir}")
-set(_protos graspd/v1/types.proto graspd/v1/grasp_service.proto grpc/health/v1/health.proto)
+set(_protos graspd/v1/types.proto graspd/v1/grasp_service.proto graspd/v1/servo_service.proto grpc/health/v1/health.proto)
 set(_sources)
 foreach(proto ${_protos})
   string(REGEX REPLACE "\\.proto$" "" stem "${proto}")

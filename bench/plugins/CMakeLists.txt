@@ -10,3 +10,14 @@ target_compile_definitions(plugins_bench PRIVATE GRASPD_PLUGIN_DIR="${CMAKE_BINA
 if(TARGET graspd_all_plugins)
   add_dependencies(plugins_bench graspd_all_plugins)
 endif()
+
+# The visual servo per frame (issue 7): a control step through the registry beside the hand's
+# kinematics and Jacobians, a stereo estimate plus control beside rendering the pair, and one
+# simulated closed-loop frame.
+graspd_benchmark(servo_bench
+  SOURCES servo_bench.cpp
+  DEPS graspd_service graspd_vision graspd_plugin graspd_sim graspd_geometry graspd_hand)
+target_compile_definitions(servo_bench PRIVATE GRASPD_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins")
+if(TARGET graspd_all_plugins)
+  add_dependencies(servo_bench graspd_all_plugins)
+endif()

@@ -14,3 +14,19 @@ graspd_test(plugins_support_test
           ${PROJECT_SOURCE_DIR}/plugins/three_point/three_point_search.cpp
           ${PROJECT_SOURCE_DIR}/plugins/base_plane/finger_closing.cpp
   DEPS graspd_style_support)
+
+# The servo controller (graspd.controller.cga_servo): its law linked directly, the plugin loaded
+# through the registry, and the closed loop in the Bullet world (server/sim/servo_world.h).
+graspd_test(plugins_servo_test
+  SOURCES servo_law_test.cpp servo_plugin_test.cpp
+          ${PROJECT_SOURCE_DIR}/plugins/servo/servo_law.cpp
+  DEPS graspd_plugin graspd_hand)
+target_compile_definitions(plugins_servo_test PRIVATE
+                           GRASPD_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins")
+add_dependencies(plugins_servo_test graspd_all_plugins)
+graspd_test(plugins_servo_loop_test
+  SOURCES servo_closed_loop_test.cpp
+  DEPS graspd_service graspd_plugin graspd_sim graspd_geometry graspd_hand)
+target_compile_definitions(plugins_servo_loop_test PRIVATE
+                           GRASPD_PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins")
+add_dependencies(plugins_servo_loop_test graspd_all_plugins)

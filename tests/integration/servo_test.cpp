@@ -1,0 +1,324 @@
+// Integration tests of the Servo stream (proto/graspd/v1/servo_service.proto): a real graspd on a
+// free loopback port with the build's plugins, driven with the generated C++ stubs.
+#include <grpcpp/grpcpp.h>
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "client/local_server.h"
+#include "graspd/v1/grasp_service.grpc.pb.h"
+#include "graspd/v1/servo_service.grpc.pb.h"
+
+namespace graspd {
+namespace {
+
+namespace v1 = graspd::v1;
+using grpc::StatusCode;
+
+const std::string kGraspd = GRASPD_BINARY;
+const std::string kPlugins = PLUGIN_DIR;
+
+class ServoStream : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    client::LocalServerOptions options;
+    options.binary = kGraspd;
+    options.extra_args = {"--plugin-dir", kPlugins, "--workers", "2"};
+    server_ = new client::LocalServer(options);
+  }
+  static void TearDownTestSuite() {
+    delete server_;
+    server_ = nullptr;
+  }
+  void SetUp() override {
+    stub_ = v1::ServoService::NewStub(
+        grpc::CreateChannel(server_->address(), grpc::InsecureChannelCredentials()));
+    context_ = std::make_unique<grpc::ClientContext>();
+    context_->set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(240));
+    stream_ = stub_->Servo(context_.get());
+  }
+
+  // Sends the messages, half-closes, and reads everything the server answers.
+  grpc::Status Exchange(const std::vector<v1::ServoRequest>& requests,
+                        std::vector<v1::ServoResponse>& responses) {
+    for (const v1::ServoRequest& r : requests) {
+      if (!stream_->Write(r)) break;
+    }
+    stream_->WritesDone();
+    v1::ServoResponse response;
+    while (stream_->Read(&response))
+      responses.push_back(response);
+    return stream_->Finish();
+  }
+
+  static client::LocalServer* server_;
+  std::unique_ptr<v1::ServoService::Stub> stub_;
+  std::unique_ptr<grpc::ClientContext> context_;
+  std::unique_ptr<grpc::ClientReaderWriter<v1::ServoRequest, v1::ServoResponse>> stream_;
+};
+client::LocalServer* ServoStream::server_ = nullptr;
+
+// The quickstart's block and the base-plane style: a grasp the lift holds.
+v1::ServoSetup BlockSetup() {
+  v1::ServoSetup setup;
+  v1::BoxPrimitive* box = setup.mutable_object()->mutable_primitive()->mutable_box();
+  box->mutable_size_m()->set_x(0.05);
+  box->mutable_size_m()->set_y(0.07);
+  box->mutable_size_m()->set_z(0.09);
+  setup.mutable_object()->set_mass_kg(0.2);
+  setup.set_friction_coefficient(1.0);
+  v1::StyleSelection* style = setup.add_styles();
+  style->set_plugin("graspd.style.base_plane");
+  style->set_max_candidates(2);
+  setup.mutable_controller()->set_plugin("graspd.controller.cga_servo");
+  setup.mutable_object_pose_in_world()->mutable_orientation()->set_w(1.0);
+  setup.set_seed(7);
+  return setup;
+}
+
+v1::ServoRequest SetupRequest(const v1::ServoSetup& setup) {
+  v1::ServoRequest r;
+  *r.mutable_setup() = setup;
+  return r;
+}
+
+v1::ServoRequest Step() {
+  v1::ServoRequest r;
+  r.mutable_frame()->set_step_simulated(true);
+  return r;
+}
+
+// A 64 x 48 px parallel rig, 0.5 m from the origin along -y looking along +y.
+v1::StereoCalibration Rig(double fx = 60.0) {
+  v1::StereoCalibration c;
+  for (v1::CameraIntrinsics* cam : {c.mutable_left(), c.mutable_right()}) {
+    cam->set_width_px(64);
+    cam->set_height_px(48);
+    for (double k : {fx, 0.0, 31.5, 0.0, 60.0, 23.5, 0.0, 0.0, 1.0})
+      cam->add_k(k);
+  }
+  for (double r : {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0})
+    c.add_r(r);
+  c.mutable_t_m()->set_x(-0.1);
+  // Camera axes: x = x_W, y = -z_W (down), z = y_W (forward): the quaternion of that rotation.
+  v1::Pose* p = c.mutable_left_camera_pose_in_world();
+  p->mutable_position_m()->set_y(-0.5);
+  p->mutable_orientation()->set_w(0.7071067811865476);
+  p->mutable_orientation()->set_x(-0.7071067811865476);
+  return c;
+}
+
+// The scene of tests/plugins/servo_closed_loop_test.cpp: the palm waits face up at the origin
+// and the object is presented where the first reachable base-plane grasp takes it (from
+// PlanGrasps with the same object, style, friction and seed); the palm starts 8 cm below.
+void PresentObject(const std::string& address, v1::ServoSetup& setup) {
+  auto grasp =
+      v1::GraspService::NewStub(grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
+  v1::PlanGraspsRequest plan;
+  *plan.mutable_object() = setup.object();
+  *plan.add_styles() = setup.styles(0);
+  plan.set_friction_coefficient(setup.friction_coefficient());
+  plan.set_seed(setup.seed());
+  v1::PlanGraspsResponse planned;
+  grpc::ClientContext context;
+  ASSERT_TRUE(grasp->PlanGrasps(&context, plan, &planned).ok());
+  ASSERT_EQ(planned.plans_size(), 1);
+  const v1::GraspCandidate* first = nullptr;
+  for (const v1::GraspCandidate& c : planned.plans(0).candidates()) {
+    if (c.reachable() && first == nullptr) first = &c;
+  }
+  ASSERT_NE(first, nullptr);
+  const v1::Pose& X_OH = first->hand_pose_in_object();
+  const Eigen::Quaterniond q_OH(X_OH.orientation().w(), X_OH.orientation().x(),
+                                X_OH.orientation().y(), X_OH.orientation().z());
+  const Eigen::Vector3d p_OH(X_OH.position_m().x(), X_OH.position_m().y(), X_OH.position_m().z());
+  const Eigen::Quaterniond q_HO = q_OH.normalized().conjugate();
+  const Eigen::Vector3d p_HO = -(q_HO * p_OH);
+  v1::Pose* X_WO = setup.mutable_object_pose_in_world();
+  X_WO->mutable_position_m()->set_x(p_HO.x());
+  X_WO->mutable_position_m()->set_y(p_HO.y());
+  X_WO->mutable_position_m()->set_z(p_HO.z());
+  X_WO->mutable_orientation()->set_w(q_HO.w());
+  X_WO->mutable_orientation()->set_x(q_HO.x());
+  X_WO->mutable_orientation()->set_y(q_HO.y());
+  X_WO->mutable_orientation()->set_z(q_HO.z());
+  const Eigen::Quaterniond q_WH(Eigen::AngleAxisd(0.15, Eigen::Vector3d::UnitX()));
+  v1::Pose* X_WH = setup.mutable_palm_pose_in_world();
+  X_WH->mutable_position_m()->set_x(0.02);
+  X_WH->mutable_position_m()->set_z(-0.08);
+  X_WH->mutable_orientation()->set_w(q_WH.w());
+  X_WH->mutable_orientation()->set_x(q_WH.x());
+}
+
+// A simulated stream (the pose seen as the truth plus 1 mm / 0.01 rad of noise) converges
+// within the frame budget, every frame answered in order, and the lift check ends held.
+TEST_F(ServoStream, SimulatedCamerasEndHeld) {
+  v1::ServoSetup setup = BlockSetup();
+  PresentObject(server_->address(), setup);
+  setup.mutable_simulated()->set_use_truth(true);
+  setup.mutable_simulated()->set_truth_noise_position_m(0.001);
+  setup.mutable_simulated()->set_truth_noise_rotation_rad(0.01);
+  ASSERT_TRUE(stream_->Write(SetupRequest(setup)));
+  int frames = 0;
+  bool done = false;
+  v1::ServoResponse response;
+  while (!done && frames < 900) {
+    ASSERT_TRUE(stream_->Write(Step()));
+    ASSERT_TRUE(stream_->Read(&response));
+    ASSERT_TRUE(response.has_frame());
+    EXPECT_EQ(response.frame().frame(), frames);
+    EXPECT_EQ(response.frame().status(), v1::FRAME_STATUS_OK) << response.frame().message();
+    done = response.frame().done();
+    ++frames;
+  }
+  EXPECT_TRUE(done);
+  stream_->WritesDone();
+  ASSERT_TRUE(stream_->Read(&response));
+  ASSERT_TRUE(response.has_end());
+  EXPECT_EQ(response.end().outcome(), v1::OUTCOME_HELD) << response.end().reason();
+  std::printf("simulated servo: %d frames, %s: %s\n", frames,
+              v1::Outcome_Name(response.end().outcome()).c_str(), response.end().reason().c_str());
+  EXPECT_EQ(response.end().frames(), frames);
+  EXPECT_TRUE(stream_->Finish().ok());
+}
+
+// The same scene seen by the server's simulated stereo cameras: each frame is rendered
+// (object and hand) and the pose comes from the stereo pose estimator, never the truth. The
+// loop converges within the budget with every frame estimated, and the lift ends held.
+TEST_F(ServoStream, RenderedCamerasEndHeldWithThePoseEstimator) {
+  v1::ServoSetup setup = BlockSetup();
+  PresentObject(server_->address(), setup);
+  setup.mutable_simulated()->set_noise_stddev(2.0);
+  ASSERT_TRUE(stream_->Write(SetupRequest(setup)));
+  int frames = 0, ok = 0;
+  bool done = false;
+  v1::ServoResponse response;
+  while (!done && frames < 900) {
+    ASSERT_TRUE(stream_->Write(Step()));
+    ASSERT_TRUE(stream_->Read(&response));
+    ASSERT_TRUE(response.has_frame());
+    ok += response.frame().status() == v1::FRAME_STATUS_OK ? 1 : 0;
+    done = response.frame().done();
+    ++frames;
+  }
+  EXPECT_TRUE(done);
+  EXPECT_EQ(ok, frames);
+  stream_->WritesDone();
+  ASSERT_TRUE(stream_->Read(&response));
+  ASSERT_TRUE(response.has_end());
+  EXPECT_EQ(response.end().outcome(), v1::OUTCOME_HELD) << response.end().reason();
+  std::printf("rendered servo: %d frames (%d estimated), %s: %s\n", frames, ok,
+              v1::Outcome_Name(response.end().outcome()).c_str(), response.end().reason().c_str());
+  EXPECT_TRUE(stream_->Finish().ok());
+}
+
+// Bad frames to a client-camera stream each get their status and the stream goes on to its
+// end: undecodable bytes, a raw buffer of the wrong size, an inconsistent per-frame
+// calibration, a blank view (no object), and a simulated step to a client stream.
+TEST_F(ServoStream, BadFramesGetStatusesAndTheStreamGoesOn) {
+  v1::ServoSetup setup = BlockSetup();
+  *setup.mutable_calibration() = Rig();
+  std::vector<v1::ServoRequest> requests = {SetupRequest(setup)};
+  v1::ServoRequest undecodable;
+  undecodable.mutable_frame()->mutable_images()->mutable_left()->set_encoded("not a png");
+  undecodable.mutable_frame()->mutable_images()->mutable_right()->set_encoded("not a png");
+  requests.push_back(undecodable);
+  v1::ServoRequest wrong_size;
+  for (v1::StereoImage* im : {wrong_size.mutable_frame()->mutable_images()->mutable_left(),
+                              wrong_size.mutable_frame()->mutable_images()->mutable_right()}) {
+    im->set_raw(std::string(32 * 24, '\x10'));
+    im->set_width_px(32);
+    im->set_height_px(24);
+    im->set_channels(1);
+  }
+  requests.push_back(wrong_size);
+  v1::ServoRequest bad_calibration;
+  for (v1::StereoImage* im : {bad_calibration.mutable_frame()->mutable_images()->mutable_left(),
+                              bad_calibration.mutable_frame()->mutable_images()->mutable_right()}) {
+    im->set_raw(std::string(64 * 48, '\x10'));
+    im->set_width_px(64);
+    im->set_height_px(48);
+    im->set_channels(1);
+  }
+  *bad_calibration.mutable_frame()->mutable_images()->mutable_calibration() = Rig(-5.0);
+  requests.push_back(bad_calibration);
+  v1::ServoRequest blank = bad_calibration;
+  blank.mutable_frame()->mutable_images()->clear_calibration();
+  requests.push_back(blank);
+  requests.push_back(Step());
+
+  std::vector<v1::ServoResponse> responses;
+  const grpc::Status status = Exchange(requests, responses);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  ASSERT_EQ(responses.size(), 6u);
+  const std::vector<v1::FrameStatus> expected = {
+      v1::FRAME_STATUS_UNDECODABLE, v1::FRAME_STATUS_WRONG_SIZE, v1::FRAME_STATUS_BAD_CALIBRATION};
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    ASSERT_TRUE(responses[i].has_frame());
+    EXPECT_EQ(responses[i].frame().status(), expected[i])
+        << i << ": " << responses[i].frame().message();
+    EXPECT_FALSE(responses[i].frame().message().empty());
+  }
+  EXPECT_NE(responses[3].frame().status(), v1::FRAME_STATUS_OK);  // nothing to see
+  EXPECT_EQ(responses[4].frame().status(), v1::FRAME_STATUS_WRONG_SOURCE);
+  ASSERT_TRUE(responses[5].has_end());
+  EXPECT_EQ(responses[5].end().frames(), 5);
+  EXPECT_EQ(responses[5].end().frames_ok(), 0);
+}
+
+// An unknown controller plugin ends the stream NOT_FOUND, naming the field.
+TEST_F(ServoStream, UnknownControllerIsNotFound) {
+  v1::ServoSetup setup = BlockSetup();
+  setup.mutable_simulated()->set_use_truth(true);
+  setup.mutable_controller()->set_plugin("graspd.controller.nonexistent");
+  std::vector<v1::ServoResponse> responses;
+  const grpc::Status status = Exchange({SetupRequest(setup)}, responses);
+  EXPECT_EQ(status.error_code(), StatusCode::NOT_FOUND);
+  EXPECT_NE(status.error_message().find("setup.controller.plugin"), std::string::npos);
+  EXPECT_TRUE(responses.empty());
+}
+
+// A grasp style named as the controller is FAILED_PRECONDITION (a plugin of the wrong kind).
+TEST_F(ServoStream, StyleAsControllerIsFailedPrecondition) {
+  v1::ServoSetup setup = BlockSetup();
+  setup.mutable_simulated()->set_use_truth(true);
+  setup.mutable_controller()->set_plugin("graspd.style.base_plane");
+  std::vector<v1::ServoResponse> responses;
+  EXPECT_EQ(Exchange({SetupRequest(setup)}, responses).error_code(),
+            StatusCode::FAILED_PRECONDITION);
+}
+
+// A calibration with a negative focal length is INVALID_ARGUMENT naming it.
+TEST_F(ServoStream, BadCalibrationIsInvalidArgument) {
+  v1::ServoSetup setup = BlockSetup();
+  *setup.mutable_calibration() = Rig(-5.0);
+  std::vector<v1::ServoResponse> responses;
+  const grpc::Status status = Exchange({SetupRequest(setup)}, responses);
+  EXPECT_EQ(status.error_code(), StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(status.error_message().find("setup.calibration"), std::string::npos);
+}
+
+// A controller option out of range is INVALID_ARGUMENT naming the option.
+TEST_F(ServoStream, ControllerOptionOutOfRangeIsInvalidArgument) {
+  v1::ServoSetup setup = BlockSetup();
+  setup.mutable_simulated()->set_use_truth(true);
+  (*setup.mutable_controller()->mutable_options())["length_scale_m"].set_number(-1.0);
+  std::vector<v1::ServoResponse> responses;
+  const grpc::Status status = Exchange({SetupRequest(setup)}, responses);
+  EXPECT_EQ(status.error_code(), StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(status.error_message().find("length_scale_m"), std::string::npos);
+}
+
+// A frame before any setup is INVALID_ARGUMENT.
+TEST_F(ServoStream, FrameBeforeSetupIsInvalidArgument) {
+  std::vector<v1::ServoResponse> responses;
+  EXPECT_EQ(Exchange({Step()}, responses).error_code(), StatusCode::INVALID_ARGUMENT);
+}
+
+}  // namespace
+}  // namespace graspd
