@@ -122,7 +122,12 @@ ResultRow MakeResultRow(const CampaignPlan& plan, const WorkItem& item,
   row.candidate_json = ProtoToJsonText(candidate);
   if (with_trajectory &&
       (trial.trajectory().samples_size() > 0 || trial.trajectory().events_size() > 0)) {
-    row.trajectory_json = ProtoToJsonText(trial.trajectory());
+    // The real contacts at the end of closing travel with the trajectory, so the viewer can
+    // draw them beside the planned ones.
+    nlohmann::json trajectory = ProtoToJson(trial.trajectory());
+    for (const v1::Contact& contact : trial.contacts_at_close())
+      trajectory["contacts_at_close"].push_back(ProtoToJson(contact));
+    row.trajectory_json = trajectory.dump();
   }
   return row;
 }
