@@ -16,6 +16,7 @@ graspd_library(graspd_client
     cli_shorthand.cpp
     commands_campaign.cpp
     commands_rpc.cpp
+    commands_servo.cpp
     console_progress.cpp
     endpoints.cpp
     grasp_client.cpp
@@ -30,7 +31,9 @@ graspd_library(graspd_client
     summary.cpp
     yaml_reader.cpp
   PUBLIC_DEPS graspd_proto graspd_common nlohmann_json::nlohmann_json yaml-cpp Threads::Threads
-  PRIVATE_DEPS SQLite::SQLite3 CLI11::CLI11)
+  PRIVATE_DEPS SQLite::SQLite3 CLI11::CLI11 graspd_report graspd_vision)
+# report, view and render (client/report/) use graspd_client's store and are called by its CLI.
+add_subdirectory(report)
 
 graspd_executable(graspctl SOURCES main.cpp DEPS graspd_client)
 

@@ -184,6 +184,9 @@ int RunGraspctl(int argc, char** argv) {
   campaign->add_flag("--dry-run", campaign_flags.dry_run,
                      "print the work list (keys) and exit; no server, no database");
   campaign->add_flag("--no-summary", campaign_flags.no_summary, "skip the summary table");
+  campaign->add_option("--report", campaign_flags.report,
+                       "HTML report file (default: the database's path with .html)");
+  campaign->add_flag("--no-report", campaign_flags.no_report, "write no HTML report");
 
   ExportFlags export_flags;
   CLI::App* export_command = app.add_subcommand("export", "a results database as CSV or JSON");
@@ -205,6 +208,55 @@ int RunGraspctl(int argc, char** argv) {
   summary->add_option("db", summary_flags.db, "results database")->required();
   summary->add_flag("--json", summary_flags.json, "JSON output");
 
+  ReportFlags report_flags;
+  CLI::App* report = app.add_subcommand(
+      "report", "an HTML report of a results database, with a 3D viewer per trial");
+  report->add_option("db", report_flags.db, "results database")->required();
+  report->add_option("-o,--output", report_flags.output,
+                     "HTML file (default: the database's path with .html)");
+  report->add_option("--max-scenes", report_flags.max_scenes,
+                     "trials whose 3D scene is embedded (default 200; the rest: graspctl view)");
+
+  ViewFlags view_flags;
+  CLI::App* view = app.add_subcommand("view", "one trial's 3D viewer as an HTML file");
+  view->add_option("db", view_flags.db, "results database")->required();
+  view->add_option("trial", view_flags.trial, "trial id (as in the report), a prefix, or #N")
+      ->required();
+  view->add_option("-o,--output", view_flags.output,
+                   "HTML file (default: <db stem>-<trial id>.html beside the database)");
+
+  RenderFlags render_flags;
+  CLI::App* render =
+      app.add_subcommand("render", "a PNG of one trial's 3D viewer (headless Chromium)");
+  render->add_option("db", render_flags.db, "results database")->required();
+  render->add_option("trial", render_flags.trial, "trial id (as in the report), a prefix, or #N")
+      ->required();
+  render->add_option("-o,--output", render_flags.output, "PNG file (default grasp.png)");
+  render->add_option("--at", render_flags.at,
+                     "close (end of closing; default), end, start or a time in seconds");
+  render->add_option("--width", render_flags.width_px, "pixels (default 960)");
+  render->add_option("--height", render_flags.height_px, "pixels (default 720)");
+  render->add_option("--chromium", render_flags.chromium,
+                     "Chromium executable (default: $GRASPD_CHROMIUM or /usr/bin/chromium)");
+
+  ServoFlags servo_flags;
+  CLI::App* servo = app.add_subcommand(
+      "servo", "visual servo (ServoService): a recorded stereo folder, or --simulated");
+  servo->add_option("dir", servo_flags.dir, "recorded stream folder (formats/stereo-stream.md)");
+  servo->add_flag("--simulated", servo_flags.simulated, "the server's cameras and Bullet world");
+  servo->add_option("--primitive", servo_flags.primitive, "--simulated: the object (KIND:k=v,...)");
+  servo->add_option("--mass-kg", servo_flags.mass_kg, "--simulated: the object's mass, kg");
+  servo->add_option("--style", servo_flags.styles, "grasp-style plugin (repeatable)")
+      ->allow_extra_args(false);  // one plugin per --style: DIR stays positional
+  servo->add_option("--controller", servo_flags.controller, "controller plugin");
+  servo->add_flag("--truth", servo_flags.truth, "--simulated: truth plus noise, no rendering");
+  servo->add_option("--truth-noise-m", servo_flags.truth_noise_m, "position noise, m");
+  servo->add_option("--truth-noise-rad", servo_flags.truth_noise_rad, "rotation noise, rad");
+  servo->add_option("--max-frames", servo_flags.max_frames, "frame budget (0: 900)");
+  servo->add_option("--friction", servo_flags.friction, "object friction (0: 0.8)");
+  servo->add_option("--seed", servo_flags.seed, "seed of every random draw");
+  servo->add_option("--hand-preset", servo_flags.hand_preset, "bh8_282 or paper");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
@@ -219,10 +271,14 @@ int RunGraspctl(int argc, char** argv) {
     if (*plan) return RunPlan(global, plan_flags);
     if (*evaluate) return RunEvaluate(global, evaluate_flags);
     if (*kinematics) return RunKinematics(global, kinematics_flags);
+    if (*servo) return RunServo(global, servo_flags);
     if (*campaign) return RunCampaign(global, campaign_flags);
     if (*export_command) return RunExport(export_flags);
     if (*merge) return RunMerge(merge_flags);
     if (*summary) return RunSummary(summary_flags);
+    if (*report) return RunReport(report_flags);
+    if (*view) return RunView(view_flags);
+    if (*render) return RunRender(render_flags);
     return kExitUsage;
   } catch (const CommandError& error) {
     std::fprintf(stderr, "graspctl: %s\n", error.what());

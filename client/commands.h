@@ -80,6 +80,8 @@ struct CampaignFlags {
   bool with_trajectories = false;
   bool dry_run = false;
   bool no_summary = false;
+  std::string report;  // empty: the database's path with .html (report_command.h)
+  bool no_report = false;
 };
 int RunCampaign(const GlobalOptions& global, const CampaignFlags& flags);
 
@@ -102,6 +104,51 @@ struct SummaryFlags {
   bool json = false;
 };
 int RunSummary(const SummaryFlags& flags);
+
+// servo: a recorded stereo folder (formats/stereo-stream.md) or the server's simulated cameras
+// through graspd.v1.ServoService; JSON Lines on stdout (commands_servo.cpp).
+struct ServoFlags {
+  std::string dir;  // positional: the recorded stream
+  bool simulated = false;
+  std::string primitive = "box:size_m=[0.05,0.07,0.09]";  // --simulated: the object
+  double mass_kg = 0.3;
+  std::vector<std::string> styles;  // empty: the three built-in styles
+  std::string controller;           // empty: graspd.controller.cga_servo
+  bool truth = false;               // --simulated: truth plus noise instead of rendering
+  double truth_noise_m = 0.001;
+  double truth_noise_rad = 0.01;
+  int max_frames = 0;
+  double friction = 0.0;
+  uint64_t seed = 0;
+  std::string hand_preset;
+};
+int RunServo(const GlobalOptions& global, const ServoFlags& flags);
+
+// report, view, render: client/report/ (report_command.h).
+struct ReportFlags {
+  std::string db;
+  std::string output;  // empty: the database's path with .html
+  int max_scenes = 200;
+};
+int RunReport(const ReportFlags& flags);
+
+struct ViewFlags {
+  std::string db;
+  std::string trial;   // an id, an id prefix or #N
+  std::string output;  // empty: <db stem>-<trial id>.html beside the database
+};
+int RunView(const ViewFlags& flags);
+
+struct RenderFlags {
+  std::string db;
+  std::string trial;
+  std::string output = "grasp.png";
+  std::string at = "close";  // close | end | start | a time in seconds
+  int width_px = 960;
+  int height_px = 720;
+  std::string chromium;  // empty: $GRASPD_CHROMIUM or /usr/bin/chromium
+};
+int RunRender(const RenderFlags& flags);
 
 // The built-in grasp styles graspctl uses when no --style is given.
 const std::vector<std::string>& DefaultStyles();

@@ -13,6 +13,7 @@
 #include "client/commands.h"
 #include "client/console_progress.h"
 #include "client/exit_codes.h"
+#include "client/report/report_command.h"
 #include "client/result_export.h"
 #include "client/result_store.h"
 #include "client/summary.h"
@@ -195,6 +196,18 @@ int RunCampaign(const GlobalOptions& global, const CampaignFlags& flags) {
     std::fputs(table.c_str(), export_to_stdout ? stderr : stdout);
   }
   ExportResults(*store, flags.csv, flags.json, flags.with_trajectories);
+  if (!flags.no_report) {
+    // A report that cannot be written is a note, never the campaign's failure.
+    const std::string report_path =
+        flags.report.empty() ? report::DefaultReportPath(db_path) : flags.report;
+    try {
+      report::WriteReport(*store, report_path, report::ReportOptions{});
+      if (!global.quiet) std::fprintf(stderr, "graspctl: report: %s\n", report_path.c_str());
+    } catch (const std::exception& error) {
+      std::fprintf(stderr, "graspctl: no report written (%s): %s\n", report_path.c_str(),
+                   error.what());
+    }
+  }
   if (!global.quiet) {
     std::fprintf(stderr, "graspctl: this run: %d items done, %d failed, %d retries\n", stats.done,
                  stats.failed, stats.retries);

@@ -4,10 +4,19 @@
 # Run as root (or with sudo available). The list lives in scripts/debian-packages.txt.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-mapfile -t packages < <(sed -e 's/#.*//' -e 's/[[:space:]]//g' "$here/debian-packages.txt" | grep -v '^$')
+# A line is a package name, optionally followed by `unless-command=NAME`: the package is then
+# skipped when NAME is already on PATH from elsewhere (NodeSource's nodejs ships its own npm,
+# and Debian's npm package conflicts with it).
+mapfile -t lines < <(sed -e 's/#.*//' "$here/debian-packages.txt" | awk 'NF')
 
+packages=()
 missing=()
-for p in "${packages[@]}"; do
+for line in "${lines[@]}"; do
+  read -r p rule <<<"$line"
+  packages+=("$p")
+  if [[ "${rule:-}" == unless-command=* ]] && command -v "${rule#unless-command=}" >/dev/null; then
+    continue
+  fi
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
     missing+=("$p")
   fi

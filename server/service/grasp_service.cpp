@@ -9,6 +9,7 @@
 #include "server/service/candidate_conversion.h"
 #include "server/service/evaluate_reactor.h"
 #include "server/service/hand_conversion.h"
+#include "server/service/kinematic_evaluation.h"
 #include "server/service/logging.h"
 #include "server/service/planning.h"
 #include "server/service/plugin_conversion.h"
@@ -227,14 +228,18 @@ grpc::Status GraspServiceImpl::RunEvaluation(const grpc::CallbackServerContext& 
   absl::StatusOr<std::shared_ptr<const BuiltObject>> object =
       ResolveObject(request.object(), objects_, object_limits(), "object");
   if (!object.ok()) return ToGrpc(object.status());
-  // An open surface (the paper's Table 1 plane, a cylinder without caps) is planned but not
-  // simulated: each candidate's outcome says so.
-  const bool simulate = (*object)->model->is_closed();
+  // An open surface with no faithful solid (the paper's Table 1 particle and plane) is planned
+  // but not simulated: each candidate's outcome says so.
+  // Kinematic mode closes the fingers with FCL instead (kinematic_evaluation.h): no Bullet.
+  // An open surface with a faithful solid (sim::SimulationSolid) is simulated as its hull.
+  const sim::SolidSupport solid = sim::SimulationSolid(*(*object)->model);
+  const bool simulate = solid.simulable && !settings.kinematic;
   std::shared_ptr<const sim::SimObject> sim_object;
   if (simulate) {
     try {
       sim::SimObjectOptions options;
-      options.mass_kg = (*object)->mass_kg;
+      // An open surface has no mass of its own: its hull's at water density (1000 kg/m^3).
+      options.mass_kg = (*object)->mass_kg > 0.0 ? (*object)->mass_kg : 1000.0 * solid.volume_m3;
       sim_object = sim::SimObject::Create((*object)->model, options);
     } catch (const std::invalid_argument& e) {
       return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, Cat("object: ", e.what()));
@@ -263,13 +268,25 @@ grpc::Status GraspServiceImpl::RunEvaluation(const grpc::CallbackServerContext& 
   for (int k = 0; k < total; ++k) {
     if (auto s = stopped()) return *s;
     const auto& [style, candidate] = candidates[static_cast<std::size_t>(k)];
+    if (settings.kinematic) {
+      absl::StatusOr<v1::TrialResult> closed =
+          EvaluateKinematically((*object)->model, model, candidate, settings);
+      if (!closed.ok()) return ToGrpc(closed.status());
+      v1::EvaluateGraspsEvent event;
+      *event.mutable_outcome()->mutable_candidate() =
+          ToProto(candidate, style, index_in_style[style]++);
+      *event.mutable_outcome()->mutable_trial() = *std::move(closed);
+      stream.Push(std::move(event));
+      progress(total, k + 1, "closing");
+      continue;
+    }
     if (!simulate) {
       v1::EvaluateGraspsEvent event;
       *event.mutable_outcome()->mutable_candidate() =
           ToProto(candidate, style, index_in_style[style]++);
       event.mutable_outcome()->mutable_trial()->set_outcome(v1::OUTCOME_NOT_SIMULATED);
       event.mutable_outcome()->mutable_trial()->set_reason(
-          "not simulated: the object is an open surface with no volume or mass");
+          Cat("not simulated: ", solid.description));
       stream.Push(std::move(event));
       progress(total, k + 1, "simulating");
       continue;
@@ -289,6 +306,7 @@ grpc::Status GraspServiceImpl::RunEvaluation(const grpc::CallbackServerContext& 
     const auto trial_start = std::chrono::steady_clock::now();
     sim::TrialResult result;
     try {
+      const TrialInFlight in_flight(metrics_);
       result = sim::RunTrial(trial);
     } catch (const std::invalid_argument& e) {
       return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, Cat("trial: ", e.what()));

@@ -15,6 +15,7 @@
 #include "server/service/evaluate_reactor.h"
 #include "server/service/evaluation.h"
 #include "server/service/hand_models.h"
+#include "server/service/metrics_service.h"
 #include "server/service/object_store.h"
 #include "server/service/planning.h"
 #include "server/service/server_config.h"
@@ -26,6 +27,9 @@ class GraspServiceImpl final : public graspd::v1::GraspService::CallbackService 
  public:
   GraspServiceImpl(const ServerConfig& config, const plugin::PluginRegistry& registry,
                    const HandModels& hands, ObjectStore& objects, WorkerPool& pool);
+  // Where trials in flight are counted (calls are counted by the server's interceptor); set
+  // before serving, or never (no metrics).
+  void set_metrics(ServiceMetrics* metrics) { metrics_ = metrics; }
 
   grpc::ServerUnaryReactor* ListPlugins(grpc::CallbackServerContext* context,
                                         const v1::ListPluginsRequest* request,
@@ -69,6 +73,7 @@ class GraspServiceImpl final : public graspd::v1::GraspService::CallbackService 
   WorkerPool& pool_;
   TokenCheck token_check_;
   SimHands sim_hands_;
+  ServiceMetrics* metrics_ = nullptr;
 };
 
 }  // namespace graspd::service

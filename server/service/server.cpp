@@ -32,6 +32,12 @@ absl::StatusOr<std::unique_ptr<GraspdServer>> GraspdServer::Start(ServerConfig c
   self->objects_ = std::make_unique<ObjectStore>(c.object_cache_bytes);
   self->service_ = std::make_unique<GraspServiceImpl>(self->config_, self->registry_, self->hands_,
                                                       *self->objects_, *self->pool_);
+  if (!c.metrics_listen.empty()) {
+    self->metrics_registry_ = std::make_unique<MetricsRegistry>();
+    self->metrics_ = std::make_unique<ServiceMetrics>(*self->metrics_registry_);
+    self->metrics_->WatchPool(*self->pool_);
+    self->service_->set_metrics(self->metrics_.get());
+  }
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -41,10 +47,26 @@ absl::StatusOr<std::unique_ptr<GraspdServer>> GraspdServer::Start(ServerConfig c
   builder.SetMaxSendMessageSize(static_cast<int>(c.max_message_bytes));
   builder.AddListeningPort(c.listen, *credentials, &self->port_);
   builder.RegisterService(self->service_.get());
+  self->servo_service_ = std::make_unique<ServoServiceImpl>(
+      self->config_, self->registry_, self->hands_, *self->objects_, *self->pool_);
+  builder.RegisterService(self->servo_service_.get());
+  if (self->metrics_) {
+    std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> creators;
+    creators.push_back(self->metrics_->InterceptorFactory());
+    builder.experimental().SetInterceptorCreators(std::move(creators));
+  }
   self->server_ = builder.BuildAndStart();
   if (self->server_ == nullptr || self->port_ == 0) {
     return absl::FailedPreconditionError(
         Cat("cannot listen on ", c.listen, " (address in use, or not an address of this host)"));
+  }
+  if (self->metrics_) {
+    absl::StatusOr<std::unique_ptr<MetricsHttpServer>> http =
+        MetricsHttpServer::Start(c.metrics_listen, *self->metrics_registry_);
+    if (!http.ok()) return http.status();
+    self->metrics_http_ = *std::move(http);
+    Log(LogLevel::kInfo, "metrics serving",
+        {{"address", self->metrics_http_->address()}, {"path", std::string("/metrics")}});
   }
   self->server_->GetHealthCheckService()->SetServingStatus(true);
   Log(LogLevel::kInfo, "serving",
@@ -58,11 +80,16 @@ absl::StatusOr<std::unique_ptr<GraspdServer>> GraspdServer::Start(ServerConfig c
 }
 
 GraspdServer::~GraspdServer() {
+  if (metrics_http_) metrics_http_->Stop();
   if (server_) {
     server_->Shutdown(std::chrono::system_clock::now());
     server_->Wait();
   }
   if (pool_) pool_->Stop();
+}
+
+std::string GraspdServer::metrics_address() const {
+  return metrics_http_ ? metrics_http_->address() : std::string();
 }
 
 std::string GraspdServer::address() const {
@@ -82,6 +109,7 @@ void GraspdServer::BeginShutdown() {
 
 void GraspdServer::Wait() {
   if (server_) server_->Wait();
+  if (metrics_http_) metrics_http_->Stop();
   if (pool_) pool_->Stop();
 }
 

@@ -37,3 +37,46 @@ target_compile_definitions(integration_service_test PRIVATE GRASPD_BINARY="$<TAR
                            TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/plugin/plugins_good")
 add_dependencies(integration_service_test graspd test_good_style test_good_controller
                  test_throws_in_plan test_throws_in_create)
+
+# Metrics: the registry and its text format (unit level), and the endpoint of a real graspd
+# scraped after known RPCs, parsed by Debian's python3-prometheus-client.
+graspd_test(integration_metrics_registry_test SOURCES metrics_registry_test.cpp
+            DEPS graspd_service LABELS integration)
+add_test(NAME integration.metrics_endpoint
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/metrics_endpoint_test.py
+                 $<TARGET_FILE:graspd> ${CMAKE_BINARY_DIR}/plugins ${_py})
+set_tests_properties(integration.metrics_endpoint PROPERTIES LABELS "integration" TIMEOUT 300)
+
+# Deployment: the runtime install runs on its own, and the container files say what they must.
+add_test(NAME integration.runtime_install
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR})
+add_test(NAME integration.deployment_files
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/deployment_test.py
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(integration.runtime_install integration.deployment_files
+                     PROPERTIES LABELS "integration" TIMEOUT 300)
+
+# Campaigns against real graspd processes: killed (client, server; explicit and local server)
+# and resumed to the uninterrupted result set; three servers, one killed mid-campaign.
+foreach(_campaign_test campaign_resume_test campaign_scale_test)
+  graspd_test(integration_${_campaign_test} SOURCES ${_campaign_test}.cpp DEPS graspd_client
+              LABELS integration)
+  target_compile_definitions(integration_${_campaign_test} PRIVATE
+                             GRASPD_BINARY="$<TARGET_FILE:graspd>"
+                             GRASPCTL="$<TARGET_FILE:graspctl>")
+  add_dependencies(integration_${_campaign_test} graspd graspctl)
+endforeach()
+
+# The Servo stream: simulated cameras end held, bad frames get statuses, bad setups the right code.
+graspd_test(integration_servo_test SOURCES servo_test.cpp DEPS graspd_client graspd_proto Eigen3::Eigen
+            LABELS integration)
+target_compile_definitions(integration_servo_test PRIVATE GRASPD_BINARY="$<TARGET_FILE:graspd>"
+                           PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins")
+add_dependencies(integration_servo_test graspd graspd_all_plugins)
+# graspctl servo DIR on a stream recorded with server/vision's writer.
+graspd_test(integration_servo_client_test SOURCES servo_client_test.cpp
+            DEPS graspd_client graspd_vision Eigen3::Eigen LABELS integration)
+target_compile_definitions(integration_servo_client_test PRIVATE
+                           GRASPD_BINARY="$<TARGET_FILE:graspd>" GRASPCTL="$<TARGET_FILE:graspctl>"
+                           PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins")
+add_dependencies(integration_servo_client_test graspd graspctl graspd_all_plugins)

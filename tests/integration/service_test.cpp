@@ -172,6 +172,39 @@ TEST_F(GraspdService, EveryRpcServes) {
   EXPECT_EQ(kinematics.fingers(2).fingertip_jacobian_size(), 6);
 }
 
+// EVALUATION_MODE_KINEMATIC closes each candidate with FCL instead of simulating it: the test
+// style's palm sits at the cylinder's centre, so the open hand overlaps the object, with a
+// depth measured by FCL's signed distance and nothing simulated.
+TEST_F(GraspdService, KinematicModeChecksEachCandidate) {
+  v1::EvaluateGraspsRequest evaluate;
+  *evaluate.mutable_object() = Cylinder();
+  *evaluate.add_styles() = Style("graspd.test.good_style");
+  (*evaluate.mutable_styles(0)->mutable_options())["count"].set_integer(2);
+  evaluate.set_mode(v1::EVALUATION_MODE_KINEMATIC);
+  std::vector<v1::EvaluateGraspsEvent> events;
+  const grpc::Status status = Evaluate(*stub_, evaluate, &events);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  ASSERT_FALSE(events.empty());
+  EXPECT_TRUE(events.back().has_done());
+  int outcomes = 0;
+  for (const auto& e : events) {
+    if (!e.has_outcome()) continue;
+    ++outcomes;
+    const v1::TrialResult& trial = e.outcome().trial();
+    EXPECT_EQ(trial.outcome(), v1::OUTCOME_PENETRATING_AT_START) << trial.reason();
+    ASSERT_TRUE(trial.has_kinematic());
+    const v1::KinematicResult& k = trial.kinematic();
+    EXPECT_TRUE(k.collides_at_start());
+    EXPECT_GT(k.penetration_at_start_m(), 0.0);
+    EXPECT_EQ(trial.peak_penetration_m(), k.penetration_at_start_m());
+    EXPECT_EQ(k.penetration_method(), "fcl_signed_distance");
+    EXPECT_EQ(k.fingers_size(), 3);
+    EXPECT_EQ(trial.simulated_s(), 0.0);
+    EXPECT_NE(trial.reason().find("overlaps"), std::string::npos) << trial.reason();
+  }
+  EXPECT_EQ(outcomes, 2);
+}
+
 struct BadRequest {
   const char* what;
   StatusCode code;

@@ -11,6 +11,7 @@ if(TARGET graspd AND TARGET graspctl AND TARGET graspd_all_plugins)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/runtime_packages_test.sh ${PROJECT_SOURCE_DIR}
                    $<TARGET_FILE:graspd> $<TARGET_FILE:graspctl>
                    $<TARGET_FILE:graspd_style_three_point> $<TARGET_FILE:graspd_style_base_plane>
-                   $<TARGET_FILE:graspd_style_parallel>)
+                   $<TARGET_FILE:graspd_style_parallel>
+                   $<TARGET_FILE:graspd_controller_cga_servo>)
   set_tests_properties(repo.runtime_packages PROPERTIES LABELS "repo")
 endif()
