@@ -56,7 +56,7 @@ Attempt CallOnce(const CampaignPlan& plan, const WorkItem& item, const GraspClie
               Cat("the server sent candidate ", row.style, " #", row.candidate_index, " twice");
           return false;
         }
-        if (row.outcome == "HELD") ++attempt.result.held;
+        if (IsSuccessfulGrasp(row)) ++attempt.result.held;
         attempt.result.rows.push_back(std::move(row));
         break;
       }

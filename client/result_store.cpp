@@ -420,4 +420,11 @@ int64_t ResultStore::CountResults() {
   return count.Int(0);
 }
 
+bool IsSuccessfulGrasp(const ResultRow& row) {
+  if (row.outcome == "HELD") return true;
+  if (row.outcome != "KINEMATIC_CLOSED") return false;
+  const auto closure = row.metrics.find("force_closure");
+  return closure != row.metrics.end() && closure->is_number() && closure->get<double>() > 0.5;
+}
+
 }  // namespace graspd::client

@@ -48,6 +48,10 @@ struct ResultRow {
   std::optional<std::string> trajectory_json;         // the Trajectory, JSON, if recorded
 };
 
+// Whether a trial counts as a successful grasp: a physics trial that HELD the object, or a
+// kinematic closure whose real contacts are in force closure (kinematic mode has no "held").
+bool IsSuccessfulGrasp(const ResultRow& row);
+
 // A finished work item.
 struct ItemResult {
   std::vector<ResultRow> rows;

@@ -53,7 +53,7 @@ std::vector<SummaryRow> Summarize(const std::vector<StoredItem>& items,
   for (const ResultRow& result : results) {
     SummaryRow& row = group(result.object, result.style);
     ++row.trials;
-    if (result.outcome == "HELD") ++row.held;
+    if (IsSuccessfulGrasp(result)) ++row.held;
     auto& group_sums = sums[{result.object, result.style}];
     for (const auto& [name, value] : result.metrics.items()) {
       if (!value.is_number()) continue;

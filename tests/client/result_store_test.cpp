@@ -269,6 +269,23 @@ TEST(ResultStore, LoadsResultsAsWritten) {
 }
 
 // Opening a database that does not exist without create is a database error.
+// Physics trials succeed when held; kinematic closures only when their contacts close in force.
+TEST(ResultStore, SuccessMeansHeldOrAForceClosedKinematicGrasp) {
+  ResultRow row;
+  row.outcome = "HELD";
+  EXPECT_TRUE(IsSuccessfulGrasp(row));
+  row.outcome = "SLIPPED";
+  EXPECT_FALSE(IsSuccessfulGrasp(row));
+  row.outcome = "KINEMATIC_CLOSED";
+  EXPECT_FALSE(IsSuccessfulGrasp(row));  // no force_closure metric recorded
+  row.metrics["force_closure"] = 0.0;
+  EXPECT_FALSE(IsSuccessfulGrasp(row));
+  row.metrics["force_closure"] = 1.0;
+  EXPECT_TRUE(IsSuccessfulGrasp(row));
+  row.outcome = "NOT_REACHED";
+  EXPECT_FALSE(IsSuccessfulGrasp(row));
+}
+
 TEST(ResultStore, OpenExistingRequiresTheFile) {
   TempDir dir;
   try {
