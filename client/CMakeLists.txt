@@ -27,6 +27,7 @@ graspd_library(graspd_client
     result_export.cpp
     result_store.cpp
     server_session.cpp
+    servo_scene.cpp
     sqlite.cpp
     summary.cpp
     yaml_reader.cpp

@@ -17,6 +17,8 @@
 #include "client/exit_codes.h"
 #include "client/proto_json.h"
 #include "client/request_parts.h"
+#include "client/servo_scene.h"
+#include "graspd/v1/grasp_service.grpc.pb.h"
 #include "graspd/v1/servo_service.grpc.pb.h"
 #include "server/common/strings.h"
 #include "server/vision/object_description.h"
@@ -200,6 +202,32 @@ int RunServo(const GlobalOptions& global, const ServoFlags& flags) {
   }
 
   ServerSession session(global, kServoTimeout_s);
+  if (flags.simulated) {
+    // Sec. 9.1's scene: plan with the same object, styles, friction and seed, and bring the
+    // object to the hand waiting at the first reachable grasp.
+    v1::PlanGraspsRequest plan;
+    *plan.mutable_object() = setup.object();
+    *plan.mutable_styles() = setup.styles();
+    plan.set_hand_preset(setup.hand_preset());
+    plan.set_friction_coefficient(setup.friction_coefficient());
+    plan.set_seed(setup.seed());
+    v1::PlanGraspsResponse planned;
+    grpc::ClientContext plan_context;
+    session.call_options().Apply(&plan_context);
+    const grpc::Status planned_status =
+        v1::GraspService::NewStub(session.channel())->PlanGrasps(&plan_context, plan, &planned);
+    if (!planned_status.ok()) {
+      std::fprintf(stderr, "graspctl servo: planning the scene: %s\n",
+                   FormatStatus(planned_status).c_str());
+      return kExitRpc;
+    }
+    const v1::GraspCandidate* first = FirstReachableCandidate(planned);
+    if (first == nullptr) {
+      std::fprintf(stderr, "graspctl servo: no style found a reachable grasp of the object\n");
+      return kExitRpc;
+    }
+    PresentObjectToWaitingHand(*first, setup);
+  }
   auto stub = v1::ServoService::NewStub(session.channel());
   grpc::ClientContext context;
   session.call_options().Apply(&context);

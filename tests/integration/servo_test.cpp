@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "client/local_server.h"
+#include "client/servo_scene.h"
 #include "graspd/v1/grasp_service.grpc.pb.h"
 #include "graspd/v1/servo_service.grpc.pb.h"
 
@@ -128,31 +129,9 @@ void PresentObject(const std::string& address, v1::ServoSetup& setup) {
   grpc::ClientContext context;
   ASSERT_TRUE(grasp->PlanGrasps(&context, plan, &planned).ok());
   ASSERT_EQ(planned.plans_size(), 1);
-  const v1::GraspCandidate* first = nullptr;
-  for (const v1::GraspCandidate& c : planned.plans(0).candidates()) {
-    if (c.reachable() && first == nullptr) first = &c;
-  }
+  const v1::GraspCandidate* first = client::FirstReachableCandidate(planned);
   ASSERT_NE(first, nullptr);
-  const v1::Pose& X_OH = first->hand_pose_in_object();
-  const Eigen::Quaterniond q_OH(X_OH.orientation().w(), X_OH.orientation().x(),
-                                X_OH.orientation().y(), X_OH.orientation().z());
-  const Eigen::Vector3d p_OH(X_OH.position_m().x(), X_OH.position_m().y(), X_OH.position_m().z());
-  const Eigen::Quaterniond q_HO = q_OH.normalized().conjugate();
-  const Eigen::Vector3d p_HO = -(q_HO * p_OH);
-  v1::Pose* X_WO = setup.mutable_object_pose_in_world();
-  X_WO->mutable_position_m()->set_x(p_HO.x());
-  X_WO->mutable_position_m()->set_y(p_HO.y());
-  X_WO->mutable_position_m()->set_z(p_HO.z());
-  X_WO->mutable_orientation()->set_w(q_HO.w());
-  X_WO->mutable_orientation()->set_x(q_HO.x());
-  X_WO->mutable_orientation()->set_y(q_HO.y());
-  X_WO->mutable_orientation()->set_z(q_HO.z());
-  const Eigen::Quaterniond q_WH(Eigen::AngleAxisd(0.15, Eigen::Vector3d::UnitX()));
-  v1::Pose* X_WH = setup.mutable_palm_pose_in_world();
-  X_WH->mutable_position_m()->set_x(0.02);
-  X_WH->mutable_position_m()->set_z(-0.08);
-  X_WH->mutable_orientation()->set_w(q_WH.w());
-  X_WH->mutable_orientation()->set_x(q_WH.x());
+  client::PresentObjectToWaitingHand(*first, setup);
 }
 
 // A simulated stream (the pose seen as the truth plus 1 mm / 0.01 rad of noise) converges
