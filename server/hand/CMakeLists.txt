@@ -7,7 +7,7 @@ configure_file(detail/builtin_data.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/builtin_d
 
 graspd_library(graspd_hand
   SOURCES barrett_hand_model.cpp hand_state.cpp drivetrain.cpp kinematics.cpp target_pose.cpp
-          alignment.cpp
+          alignment.cpp hand_links.cpp
           "${CMAKE_CURRENT_BINARY_DIR}/builtin_data.cpp"
   PUBLIC_DEPS graspd_cga
   PRIVATE_DEPS nlohmann_json::nlohmann_json)

@@ -10,10 +10,11 @@
 //                 J2 -> J3, width along the joint axis, thickness across;
 //   distal        the same for the distal link from J3.
 // The extents come from the model's HandBodies (the CAD boxes), and what the model does not
-// say from LinkGeometrySettings, whose defaults are those of sim::HandBodySettings: the
-// construction is the one of HandArticulation, so that FCL links and Bullet links are the same
-// solids (tests/kinematic/hand_links_test.cpp compares the two shape for shape). Bullet rounds
-// every box edge by a 1 mm margin inside the box; here the edges are sharp (faces agree).
+// say from LinkGeometrySettings (hand::LinkShapeSettings, as sim::HandBodySettings): the frames
+// and box ranges are those of hand::ComputeHandLinkLayout, as HandArticulation's, so that FCL
+// links and Bullet links are the same solids (tests/kinematic/hand_links_test.cpp compares the two
+// shape for shape). Bullet rounds every box edge by a 1 mm margin inside the box; here the edges
+// are sharp (faces agree).
 //
 // Frames (server/common/frames.h). H palm. Each link j has a reference frame Lj, the one the
 // CGA kinematics move (server/hand/kinematics.h: a point fixed to link j at home, p, is at
@@ -35,40 +36,22 @@
 #include <vector>
 
 #include "server/hand/barrett_hand_model.h"
+#include "server/hand/hand_links.h"
 #include "server/hand/hand_state.h"
 #include "server/hand/kinematics.h"
 
 namespace graspd::kinematic {
 
-// The hand's rigid parts, in the order of sim::HandLink (the test checks that they agree).
-enum class HandLink : int {
-  kPalm = 0,
-  kF1Knuckle,
-  kF1Proximal,
-  kF1Distal,
-  kF2Knuckle,
-  kF2Proximal,
-  kF2Distal,
-  kF3Proximal,
-  kF3Distal,
-};
-inline constexpr int kHandLinkCount = 9;
-std::string_view HandLinkName(HandLink link);  // "palm", "F1 knuckle", "F1 proximal", ...
-HandLink ProximalLink(hand::Finger finger);
-HandLink DistalLink(hand::Finger finger);
-// The finger a link belongs to; kF3 for the palm (which carries F3's knuckle), see IsFinger.
-hand::Finger FingerOf(HandLink link);
-// 0 for the palm and knuckles, 1 proximal, 2 distal: the index into link_motor.
-int LinkLevel(HandLink link);
-
-// Geometry that the hand model does not give; defaults = sim::HandBodySettings's.
-struct LinkGeometrySettings {
-  double palm_height_m = 0.060;                 // base cylinder height
-  double palm_surface_above_joints_m = 0.0009;  // its top face above z = Dw
-  double clevis_inner_length_m = 0.020;         // knuckle box: how far inside J2 it reaches
-  double clevis_depth_m = 0.020;                // and how far below the finger plane
-  double link_behind_joint_m = 0.005;           // proximal/distal boxes behind their joint
-};
+// The hand's rigid parts and their settings: one definition in server/hand/hand_links.h,
+// shared with sim::HandArticulation.
+using hand::DistalLink;
+using hand::FingerOf;
+using hand::HandLink;
+using hand::HandLinkName;
+using hand::kHandLinkCount;
+using hand::LinkLevel;
+using hand::ProximalLink;
+using LinkGeometrySettings = hand::LinkShapeSettings;
 
 enum class ShapeKind { kBox, kCylinder };
 

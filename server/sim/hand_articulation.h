@@ -41,26 +41,18 @@
 #include <vector>
 
 #include "server/hand/barrett_hand_model.h"
+#include "server/hand/hand_links.h"
 #include "server/hand/hand_state.h"
 
 namespace graspd::sim {
 
 // The hand's rigid parts, in the order of the multibody (kPalm is its base). Contacts report
-// which of these touched the object.
-enum class HandLink : int {
-  kPalm = 0,
-  kF1Knuckle,
-  kF1Proximal,
-  kF1Distal,
-  kF2Knuckle,
-  kF2Proximal,
-  kF2Distal,
-  kF3Proximal,
-  kF3Distal,
-};
-inline constexpr int kHandLinkCount = 9;       // kPalm and the eight moving links
-inline constexpr int kMovingLinkCount = 8;     // btMultiBody link index = HandLink index - 1
-std::string_view HandLinkName(HandLink link);  // "palm", "F1 knuckle", ...
+// which of these touched the object. One definition in server/hand/hand_links.h, shared with
+// kinematic::HandLinkGeometry.
+using hand::HandLink;
+using hand::HandLinkName;                   // "palm", "F1 knuckle", ...
+using hand::kHandLinkCount;                 // kPalm and the eight moving links
+inline constexpr int kMovingLinkCount = 8;  // btMultiBody link index = HandLink index - 1
 
 // What the hand model does not say about the bodies. Geometry defaults: BH8-282 (palm mesh
 // 60 mm tall, its surface 0.9 mm above the finger-joint plane, base radius 44.5 mm from the
@@ -71,18 +63,10 @@ std::string_view HandLinkName(HandLink link);  // "palm", "F1 knuckle", ...
 // 3e-7 kg m^2 is that of a ~20 mm brushless motor, giving ~4.7e-3 kg m^2 at J2, 2.6e-3 at J3:
 // a hundred times the links' own inertia. Without it the 40 g distal link would be the lightest
 // body in every contact chain, and the PGS solver needs several times more iterations to pass
-// the fingers' squeeze through it (sim_settings.h).
-struct HandBodySettings {
+// the fingers' squeeze through it (sim_settings.h). The geometry fields (palm, clevis,
+// link_behind_joint_m) are hand::LinkShapeSettings's.
+struct HandBodySettings : hand::LinkShapeSettings {
   double rotor_inertia_kg_m2 = 3e-7;
-  double palm_height_m = 0.060;                 // base cylinder height
-  double palm_surface_above_joints_m = 0.0009;  // its top face above z = Dw
-  // The knuckle's collision box: the clevis around J2, the part of the knuckle that stands
-  // outside the palm cylinder (the rest lies inside it). It reaches this far inside J2 along
-  // the finger and this far below the finger plane.
-  double clevis_inner_length_m = 0.020;
-  double clevis_depth_m = 0.020;
-  // How far the proximal and distal boxes reach behind their joint (the rounded joint end).
-  double link_behind_joint_m = 0.005;
   double margin_m = 0.001;  // rounding of every box edge; the faces stay exact
 };
 
