@@ -39,3 +39,6 @@ friction: [0.8]
 
 protocol:
   lift: {lift_height_m: 0.1, hold_s: 1.0}
+
+# Trajectories at 30 Hz, so the report written beside the database can replay every trial.
+trajectory: {rate_hz: 30, max_samples: 400}
