@@ -26,26 +26,6 @@ absl::StatusOr<double> OrDefault(double value, double fallback, double lo, doubl
   return value;
 }
 
-v1::Outcome ToProto(sim::Outcome outcome) {
-  switch (outcome) {
-    case sim::Outcome::kHeld:
-      return v1::OUTCOME_HELD;
-    case sim::Outcome::kSlipped:
-      return v1::OUTCOME_SLIPPED;
-    case sim::Outcome::kDropped:
-      return v1::OUTCOME_DROPPED;
-    case sim::Outcome::kNotReached:
-      return v1::OUTCOME_NOT_REACHED;
-    case sim::Outcome::kUnstable:
-      return v1::OUTCOME_UNSTABLE_SIMULATION;
-    case sim::Outcome::kPenetratingAtStart:
-      return v1::OUTCOME_PENETRATING_AT_START;
-    case sim::Outcome::kCancelled:
-      return v1::OUTCOME_UNSPECIFIED;
-  }
-  return v1::OUTCOME_UNSPECIFIED;
-}
-
 v1::ContactLink LinkOf(sim::HandLink link, std::string* part) {
   *part = std::string(sim::HandLinkName(link));
   switch (link) {
@@ -171,9 +151,29 @@ sim::GraspPose GraspPoseOf(const plugin::GraspCandidate& candidate) {
   return pose;
 }
 
+v1::Outcome OutcomeToProto(sim::Outcome outcome) {
+  switch (outcome) {
+    case sim::Outcome::kHeld:
+      return v1::OUTCOME_HELD;
+    case sim::Outcome::kSlipped:
+      return v1::OUTCOME_SLIPPED;
+    case sim::Outcome::kDropped:
+      return v1::OUTCOME_DROPPED;
+    case sim::Outcome::kNotReached:
+      return v1::OUTCOME_NOT_REACHED;
+    case sim::Outcome::kUnstable:
+      return v1::OUTCOME_UNSTABLE_SIMULATION;
+    case sim::Outcome::kPenetratingAtStart:
+      return v1::OUTCOME_PENETRATING_AT_START;
+    case sim::Outcome::kCancelled:
+      return v1::OUTCOME_UNSPECIFIED;
+  }
+  return v1::OUTCOME_UNSPECIFIED;
+}
+
 v1::TrialResult ToProto(const sim::TrialResult& r, double wall_s) {
   v1::TrialResult out;
-  out.set_outcome(ToProto(r.outcome));
+  out.set_outcome(OutcomeToProto(r.outcome));
   out.set_reason(r.reason);
   out.set_slip_distance_m(r.metrics.slip_distance_m);
   out.set_slip_rotation_rad(r.metrics.slip_rotation_rad);

@@ -42,6 +42,8 @@ class SimHands {
 };
 
 sim::GraspPose GraspPoseOf(const plugin::GraspCandidate& candidate);
+// kCancelled has no wire outcome (a cancelled call ends with CANCELLED): OUTCOME_UNSPECIFIED.
+v1::Outcome OutcomeToProto(sim::Outcome outcome);
 v1::TrialResult ToProto(const sim::TrialResult& result, double wall_s);
 
 }  // namespace graspd::service

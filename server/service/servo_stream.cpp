@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "server/common/strings.h"
+#include "server/service/evaluation.h"
 #include "server/service/hand_conversion.h"
 #include "server/service/planning.h"
 #include "server/service/plugin_conversion.h"
@@ -19,26 +20,6 @@ namespace {
 constexpr int kMaxServoStyles = 8;
 constexpr double kDefaultServoFriction = 0.8;
 constexpr double kStartBackoff_m = 0.08;  // the simulated palm starts this far back
-
-v1::Outcome ToProto(sim::Outcome o) {
-  switch (o) {
-    case sim::Outcome::kHeld:
-      return v1::OUTCOME_HELD;
-    case sim::Outcome::kSlipped:
-      return v1::OUTCOME_SLIPPED;
-    case sim::Outcome::kDropped:
-      return v1::OUTCOME_DROPPED;
-    case sim::Outcome::kNotReached:
-      return v1::OUTCOME_NOT_REACHED;
-    case sim::Outcome::kUnstable:
-      return v1::OUTCOME_UNSTABLE_SIMULATION;
-    case sim::Outcome::kPenetratingAtStart:
-      return v1::OUTCOME_PENETRATING_AT_START;
-    case sim::Outcome::kCancelled:
-      return v1::OUTCOME_UNSPECIFIED;
-  }
-  return v1::OUTCOME_UNSPECIFIED;
-}
 
 plugin::JointTargets ToTargets(const hand::HandState& s) {
   plugin::JointTargets j;
@@ -431,7 +412,7 @@ v1::ServoEnd ServoStream::End() {
   if (servo_) {
     RunLift();
     if (outcome_) {
-      end.set_outcome(ToProto(outcome_->outcome));
+      end.set_outcome(OutcomeToProto(outcome_->outcome));
       end.set_reason(outcome_->reason);
       end.set_max_slip_m(outcome_->max_slip_m);
       end.set_max_rotation_rad(outcome_->max_rotation_rad);
