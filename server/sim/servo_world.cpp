@@ -20,12 +20,8 @@ constexpr double kDeg = 180.0 / 3.14159265358979323846;
 // Collision groups: the hand meets the object only (its links never collide with each other).
 constexpr int kHandGroup = 1 << 6;
 constexpr int kObjectGroup = 1 << 7;
-// Multibody link indices (link i is HandLink i + 1): F1 knuckle, F2 knuckle, the proximal links.
-constexpr int kSpreadLink = 0;
-constexpr int kMirrorLink = 3;
-constexpr std::array<int, 3> kProximalLink = {1, 4, 6};
-// The spread servo's position error corrected per step: stiff without ringing (as hand_rig).
-constexpr double kSpreadServoErp = 0.2;
+using detail::kProximalLink;
+using detail::kSpreadLink;
 // The fastest a finger closes during the lift check (rad/s); see Lift().
 constexpr double kLiftFingerSpeed_rad_s = 0.1;
 
@@ -165,25 +161,11 @@ ServoWorld::Impl::Impl(const ServoSetup& s)
   const hand::JointLimits& lim = art.model().limits();
   const double hold = d.hold_torque_nm * h_;
   const double coupling_erp = sv.coupling_erp / sv.erp;  // Bullet multiplies the two
-  auto spread = std::make_unique<btMultiBodyJointMotor>(body_.get(), kSpreadLink, 0.0,
-                                                        d.spread_torque_nm * h_);
-  spread->setPositionTarget(initial.spread, 1.0);
-  spread->setVelocityTarget(0.0, 1.0);
-  spread->setErp(kSpreadServoErp);
-  spread_motor_ = Add(std::move(spread));
-  auto mirror = std::make_unique<btMultiBodyGearConstraint>(
-      body_.get(), kMirrorLink, body_.get(), kSpreadLink, btVector3(0, 0, 0), btVector3(0, 0, 0),
-      btMatrix3x3::getIdentity(), btMatrix3x3::getIdentity());
-  mirror->setGearRatio(-1.0);  // q_F2 - q_F1 = 0
-  mirror->setErp(coupling_erp);
-  mirror->setMaxAppliedImpulse(hold);
-  Add(std::move(mirror));
-  for (int link : {kSpreadLink, kMirrorLink}) {
-    auto limit = std::make_unique<btMultiBodyJointLimitConstraint>(
-        body_.get(), link, lim.spread_lower, lim.spread_upper);
-    limit->setMaxAppliedImpulse(hold);
-    Add(std::move(limit));
-  }
+  detail::SpreadDrive spread = detail::MakeSpreadDrive(body_.get(), initial.spread, lim,
+                                                       d.spread_torque_nm * h_, hold, coupling_erp);
+  spread_motor_ = Add(std::move(spread.motor));
+  for (auto& constraint : spread.constraints)
+    Add(std::move(constraint));
   // No TorqueSwitch here: the coupled finger is driven with the motor's full proximal torque
   // (trial.h's rig passes at most torque_switch_nm to J2 and then breaks away, which gives the
   // distal link distal_torque_nm more; a servo without breakaway needs the motor's torque).

@@ -12,9 +12,6 @@ namespace graspd::sim {
 namespace detail {
 namespace {
 
-constexpr int kSpreadLink = 0;  // F1 knuckle
-constexpr int kMirrorLink = 3;  // F2 knuckle
-constexpr std::array<int, 3> kProximalLink = {1, 4, 6};
 // Spread servo: the position error corrected per step (a stiff but not ringing servo).
 constexpr double kSpreadServoErp = 0.2;
 // The worm's play (rad): the ratchet holds a driven joint this far behind the angle it reached,
@@ -37,6 +34,30 @@ std::unique_ptr<btBoxShape> MakeBox(const Eigen::Vector3d& half, double margin) 
 }
 
 }  // namespace
+
+SpreadDrive MakeSpreadDrive(btMultiBody* body, double initial_spread_rad,
+                            const hand::JointLimits& limits, double spread_impulse,
+                            double hold_impulse, double coupling_erp) {
+  SpreadDrive drive;
+  drive.motor = std::make_unique<btMultiBodyJointMotor>(body, kSpreadLink, 0.0, spread_impulse);
+  drive.motor->setPositionTarget(initial_spread_rad, 1.0);
+  drive.motor->setVelocityTarget(0.0, 1.0);
+  drive.motor->setErp(kSpreadServoErp);
+  auto mirror = std::make_unique<btMultiBodyGearConstraint>(
+      body, kMirrorLink, body, kSpreadLink, btVector3(0, 0, 0), btVector3(0, 0, 0),
+      btMatrix3x3::getIdentity(), btMatrix3x3::getIdentity());
+  mirror->setGearRatio(-1.0);  // q_F2 - q_F1 = 0
+  mirror->setErp(coupling_erp);
+  mirror->setMaxAppliedImpulse(hold_impulse);
+  drive.constraints.push_back(std::move(mirror));
+  for (int link : {kSpreadLink, kMirrorLink}) {
+    auto limit = std::make_unique<btMultiBodyJointLimitConstraint>(body, link, limits.spread_lower,
+                                                                   limits.spread_upper);
+    limit->setMaxAppliedImpulse(hold_impulse);
+    drive.constraints.push_back(std::move(limit));
+  }
+  return drive;
+}
 
 HandShapes::HandShapes(const HandArticulation& hand) {
   const double margin = hand.settings().margin_m;
@@ -161,25 +182,11 @@ HandRig::HandRig(const SimHand& hand, const HandDriveSettings& drive, const Solv
   const double hold = drive_.hold_torque_nm * h_;
   const double coupling_erp = solver.coupling_erp / solver.erp;  // Bullet multiplies the two
 
-  auto spread = std::make_unique<btMultiBodyJointMotor>(body_.get(), kSpreadLink, 0.0,
-                                                        drive_.spread_torque_nm * h_);
-  spread->setPositionTarget(initial.spread, 1.0);
-  spread->setVelocityTarget(0.0, 1.0);
-  spread->setErp(kSpreadServoErp);
-  Add(std::move(spread));
-  auto mirror = std::make_unique<btMultiBodyGearConstraint>(
-      body_.get(), kMirrorLink, body_.get(), kSpreadLink, btVector3(0, 0, 0), btVector3(0, 0, 0),
-      btMatrix3x3::getIdentity(), btMatrix3x3::getIdentity());
-  mirror->setGearRatio(-1.0);  // q_F2 - q_F1 = 0
-  mirror->setErp(coupling_erp);
-  mirror->setMaxAppliedImpulse(hold);
-  Add(std::move(mirror));
-  for (int link : {kSpreadLink, kMirrorLink}) {
-    auto limit = std::make_unique<btMultiBodyJointLimitConstraint>(
-        body_.get(), link, limits.spread_lower, limits.spread_upper);
-    limit->setMaxAppliedImpulse(hold);
-    Add(std::move(limit));
-  }
+  SpreadDrive spread = MakeSpreadDrive(body_.get(), initial.spread, limits,
+                                       drive_.spread_torque_nm * h_, hold, coupling_erp);
+  Add(std::move(spread.motor));
+  for (auto& constraint : spread.constraints)
+    Add(std::move(constraint));
 
   for (int k = 0; k < 3; ++k) {
     Finger& f = fingers_[static_cast<std::size_t>(k)];

@@ -44,6 +44,23 @@ class SimHand;
 
 namespace graspd::sim::detail {
 
+// Multibody link indices (link i is HandLink i + 1): the two spread knuckles, the proximal links.
+inline constexpr int kSpreadLink = 0;  // F1 knuckle
+inline constexpr int kMirrorLink = 3;  // F2 knuckle
+inline constexpr std::array<int, 3> kProximalLink = {1, 4, 6};
+
+// The spread drive of every BH8 world (trial rig and servo world): a position servo on F1's
+// spread joint, F2's mirrored by a gear constraint (ratio -1, its ERP raised by coupling_erp),
+// both held inside the spread limits. Impulses are torque x step (N m s). Add them to the world
+// in this order: motor, then constraints (mirror, then the two limits).
+struct SpreadDrive {
+  std::unique_ptr<btMultiBodyJointMotor> motor;
+  std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints;
+};
+SpreadDrive MakeSpreadDrive(btMultiBody* body, double initial_spread_rad,
+                            const hand::JointLimits& limits, double spread_impulse,
+                            double hold_impulse, double coupling_erp);
+
 class HandShapes {
  public:
   explicit HandShapes(const HandArticulation& hand);
