@@ -196,6 +196,70 @@ TEST_F(ServoStream, RenderedCamerasEndHeldWithThePoseEstimator) {
   EXPECT_TRUE(stream_->Finish().ok());
 }
 
+// The closed loop through vision from six object poses: the presented block moved in the world
+// (shifted up to 15 mm, turned up to 0.35 rad about z) before each stream starts, so the
+// estimator and the servo must find and follow it. The bar: at least five poses end
+// held; none may drop the object or blow up (the marginal case seen is a slip of 10.15 mm
+// against the 10 mm limit at the largest turn).
+TEST_F(ServoStream, RenderedCamerasHoldFromAtLeastFiveObjectPoses) {
+  struct ObjectShift {
+    double x_m, y_m, yaw_rad;
+  };
+  const ObjectShift shifts[] = {{0.015, 0.0, 0.2},    {-0.015, 0.01, -0.2}, {0.0, -0.015, 0.35},
+                                {0.01, 0.015, -0.35}, {-0.01, -0.01, 0.1},  {0.005, 0.005, 0.0}};
+  int held = 0;
+  for (const ObjectShift& shift : shifts) {
+    v1::ServoSetup setup = BlockSetup();
+    PresentObject(server_->address(), setup);
+    v1::Pose* X_WO = setup.mutable_object_pose_in_world();
+    const Eigen::Quaterniond q_turn(Eigen::AngleAxisd(shift.yaw_rad, Eigen::Vector3d::UnitZ()));
+    const Eigen::Vector3d p_WO =
+        q_turn * Eigen::Vector3d(X_WO->position_m().x(), X_WO->position_m().y(),
+                                 X_WO->position_m().z()) +
+        Eigen::Vector3d(shift.x_m, shift.y_m, 0.0);
+    const Eigen::Quaterniond q_WO =
+        q_turn * Eigen::Quaterniond(X_WO->orientation().w(), X_WO->orientation().x(),
+                                    X_WO->orientation().y(), X_WO->orientation().z());
+    X_WO->mutable_position_m()->set_x(p_WO.x());
+    X_WO->mutable_position_m()->set_y(p_WO.y());
+    X_WO->mutable_position_m()->set_z(p_WO.z());
+    X_WO->mutable_orientation()->set_w(q_WO.w());
+    X_WO->mutable_orientation()->set_x(q_WO.x());
+    X_WO->mutable_orientation()->set_y(q_WO.y());
+    X_WO->mutable_orientation()->set_z(q_WO.z());
+    setup.mutable_simulated()->set_noise_stddev(2.0);
+
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(120));
+    auto stream = stub_->Servo(&context);
+    ASSERT_TRUE(stream->Write(SetupRequest(setup)));
+    int frames = 0;
+    bool done = false;
+    v1::ServoResponse response;
+    while (!done && frames < 900) {
+      ASSERT_TRUE(stream->Write(Step()));
+      ASSERT_TRUE(stream->Read(&response));
+      ASSERT_TRUE(response.has_frame());
+      done = response.frame().done();
+      ++frames;
+    }
+    EXPECT_TRUE(done);
+    stream->WritesDone();
+    ASSERT_TRUE(stream->Read(&response));
+    ASSERT_TRUE(response.has_end());
+    const v1::Outcome outcome = response.end().outcome();
+    held += outcome == v1::OUTCOME_HELD ? 1 : 0;
+    EXPECT_TRUE(outcome == v1::OUTCOME_HELD || outcome == v1::OUTCOME_SLIPPED)
+        << v1::Outcome_Name(outcome) << ": " << response.end().reason();
+    std::printf("object shifted (%g m, %g m, %g rad): %d frames, %s: %s\n", shift.x_m, shift.y_m,
+                shift.yaw_rad, frames, v1::Outcome_Name(outcome).c_str(),
+                response.end().reason().c_str());
+    EXPECT_TRUE(stream->Finish().ok());
+  }
+  EXPECT_GE(held, 5);
+  stream_->WritesDone();  // the fixture's own stream is unused here
+}
+
 // Bad frames to a client-camera stream each get their status and the stream goes on to its
 // end: undecodable bytes, a raw buffer of the wrong size, an inconsistent per-frame
 // calibration, a blank view (no object), and a simulated step to a client stream.
