@@ -94,6 +94,38 @@ v1::ServoRequest Step() {
   return r;
 }
 
+// What driving a simulated stream to its end saw.
+struct SimulatedRun {
+  int frames = 0;
+  int frames_ok = 0;     // frames answered FRAME_STATUS_OK
+  bool in_order = true;  // every answer carried the number of the step it answered
+  bool done = false;     // the server said done within the 900-frame budget
+  bool ended = false;    // an end message followed
+  v1::ServoEnd end;
+  grpc::Status finish;
+};
+using Stream = grpc::ClientReaderWriter<v1::ServoRequest, v1::ServoResponse>;
+
+// Sends the setup, steps the simulated cameras until the server says done, half-closes and
+// reads the end. A stream that breaks early comes back with done or ended false.
+SimulatedRun RunSimulated(Stream& stream, const v1::ServoSetup& setup) {
+  SimulatedRun run;
+  v1::ServoResponse response;
+  if (!stream.Write(SetupRequest(setup))) return run;
+  while (!run.done && run.frames < 900) {
+    if (!stream.Write(Step()) || !stream.Read(&response) || !response.has_frame()) return run;
+    run.in_order = run.in_order && response.frame().frame() == run.frames;
+    run.frames_ok += response.frame().status() == v1::FRAME_STATUS_OK ? 1 : 0;
+    run.done = response.frame().done();
+    ++run.frames;
+  }
+  stream.WritesDone();
+  run.ended = stream.Read(&response) && response.has_end();
+  if (run.ended) run.end = response.end();
+  run.finish = stream.Finish();
+  return run;
+}
+
 // A 64 x 48 px parallel rig, 0.5 m from the origin along -y looking along +y.
 v1::StereoCalibration Rig(double fx = 60.0) {
   v1::StereoCalibration c;
@@ -142,28 +174,16 @@ TEST_F(ServoStream, SimulatedCamerasEndHeld) {
   setup.mutable_simulated()->set_use_truth(true);
   setup.mutable_simulated()->set_truth_noise_position_m(0.001);
   setup.mutable_simulated()->set_truth_noise_rotation_rad(0.01);
-  ASSERT_TRUE(stream_->Write(SetupRequest(setup)));
-  int frames = 0;
-  bool done = false;
-  v1::ServoResponse response;
-  while (!done && frames < 900) {
-    ASSERT_TRUE(stream_->Write(Step()));
-    ASSERT_TRUE(stream_->Read(&response));
-    ASSERT_TRUE(response.has_frame());
-    EXPECT_EQ(response.frame().frame(), frames);
-    EXPECT_EQ(response.frame().status(), v1::FRAME_STATUS_OK) << response.frame().message();
-    done = response.frame().done();
-    ++frames;
-  }
-  EXPECT_TRUE(done);
-  stream_->WritesDone();
-  ASSERT_TRUE(stream_->Read(&response));
-  ASSERT_TRUE(response.has_end());
-  EXPECT_EQ(response.end().outcome(), v1::OUTCOME_HELD) << response.end().reason();
-  std::printf("simulated servo: %d frames, %s: %s\n", frames,
-              v1::Outcome_Name(response.end().outcome()).c_str(), response.end().reason().c_str());
-  EXPECT_EQ(response.end().frames(), frames);
-  EXPECT_TRUE(stream_->Finish().ok());
+  const SimulatedRun run = RunSimulated(*stream_, setup);
+  EXPECT_TRUE(run.done);
+  EXPECT_TRUE(run.in_order);
+  EXPECT_EQ(run.frames_ok, run.frames);
+  ASSERT_TRUE(run.ended);
+  EXPECT_EQ(run.end.outcome(), v1::OUTCOME_HELD) << run.end.reason();
+  std::printf("simulated servo: %d frames, %s: %s\n", run.frames,
+              v1::Outcome_Name(run.end.outcome()).c_str(), run.end.reason().c_str());
+  EXPECT_EQ(run.end.frames(), run.frames);
+  EXPECT_TRUE(run.finish.ok());
 }
 
 // The same scene seen by the server's simulated stereo cameras: each frame is rendered
@@ -173,27 +193,14 @@ TEST_F(ServoStream, RenderedCamerasEndHeldWithThePoseEstimator) {
   v1::ServoSetup setup = BlockSetup();
   PresentObject(server_->address(), setup);
   setup.mutable_simulated()->set_noise_stddev(2.0);
-  ASSERT_TRUE(stream_->Write(SetupRequest(setup)));
-  int frames = 0, ok = 0;
-  bool done = false;
-  v1::ServoResponse response;
-  while (!done && frames < 900) {
-    ASSERT_TRUE(stream_->Write(Step()));
-    ASSERT_TRUE(stream_->Read(&response));
-    ASSERT_TRUE(response.has_frame());
-    ok += response.frame().status() == v1::FRAME_STATUS_OK ? 1 : 0;
-    done = response.frame().done();
-    ++frames;
-  }
-  EXPECT_TRUE(done);
-  EXPECT_EQ(ok, frames);
-  stream_->WritesDone();
-  ASSERT_TRUE(stream_->Read(&response));
-  ASSERT_TRUE(response.has_end());
-  EXPECT_EQ(response.end().outcome(), v1::OUTCOME_HELD) << response.end().reason();
-  std::printf("rendered servo: %d frames (%d estimated), %s: %s\n", frames, ok,
-              v1::Outcome_Name(response.end().outcome()).c_str(), response.end().reason().c_str());
-  EXPECT_TRUE(stream_->Finish().ok());
+  const SimulatedRun run = RunSimulated(*stream_, setup);
+  EXPECT_TRUE(run.done);
+  EXPECT_EQ(run.frames_ok, run.frames);
+  ASSERT_TRUE(run.ended);
+  EXPECT_EQ(run.end.outcome(), v1::OUTCOME_HELD) << run.end.reason();
+  std::printf("rendered servo: %d frames (%d estimated), %s: %s\n", run.frames, run.frames_ok,
+              v1::Outcome_Name(run.end.outcome()).c_str(), run.end.reason().c_str());
+  EXPECT_TRUE(run.finish.ok());
 }
 
 // The closed loop through vision from six object poses: the presented block moved in the world
@@ -231,30 +238,17 @@ TEST_F(ServoStream, RenderedCamerasHoldFromAtLeastFiveObjectPoses) {
 
     grpc::ClientContext context;
     context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(120));
-    auto stream = stub_->Servo(&context);
-    ASSERT_TRUE(stream->Write(SetupRequest(setup)));
-    int frames = 0;
-    bool done = false;
-    v1::ServoResponse response;
-    while (!done && frames < 900) {
-      ASSERT_TRUE(stream->Write(Step()));
-      ASSERT_TRUE(stream->Read(&response));
-      ASSERT_TRUE(response.has_frame());
-      done = response.frame().done();
-      ++frames;
-    }
-    EXPECT_TRUE(done);
-    stream->WritesDone();
-    ASSERT_TRUE(stream->Read(&response));
-    ASSERT_TRUE(response.has_end());
-    const v1::Outcome outcome = response.end().outcome();
+    const SimulatedRun run = RunSimulated(*stub_->Servo(&context), setup);
+    EXPECT_TRUE(run.done);
+    ASSERT_TRUE(run.ended);
+    const v1::Outcome outcome = run.end.outcome();
     held += outcome == v1::OUTCOME_HELD ? 1 : 0;
     EXPECT_TRUE(outcome == v1::OUTCOME_HELD || outcome == v1::OUTCOME_SLIPPED)
-        << v1::Outcome_Name(outcome) << ": " << response.end().reason();
+        << v1::Outcome_Name(outcome) << ": " << run.end.reason();
     std::printf("object shifted (%g m, %g m, %g rad): %d frames, %s: %s\n", shift.x_m, shift.y_m,
-                shift.yaw_rad, frames, v1::Outcome_Name(outcome).c_str(),
-                response.end().reason().c_str());
-    EXPECT_TRUE(stream->Finish().ok());
+                shift.yaw_rad, run.frames, v1::Outcome_Name(outcome).c_str(),
+                run.end.reason().c_str());
+    EXPECT_TRUE(run.finish.ok());
   }
   EXPECT_GE(held, 5);
   stream_->WritesDone();  // the fixture's own stream is unused here
@@ -271,23 +265,20 @@ TEST_F(ServoStream, BadFramesGetStatusesAndTheStreamGoesOn) {
   undecodable.mutable_frame()->mutable_images()->mutable_left()->set_encoded("not a png");
   undecodable.mutable_frame()->mutable_images()->mutable_right()->set_encoded("not a png");
   requests.push_back(undecodable);
-  v1::ServoRequest wrong_size;
-  for (v1::StereoImage* im : {wrong_size.mutable_frame()->mutable_images()->mutable_left(),
-                              wrong_size.mutable_frame()->mutable_images()->mutable_right()}) {
-    im->set_raw(std::string(32 * 24, '\x10'));
-    im->set_width_px(32);
-    im->set_height_px(24);
-    im->set_channels(1);
-  }
-  requests.push_back(wrong_size);
-  v1::ServoRequest bad_calibration;
-  for (v1::StereoImage* im : {bad_calibration.mutable_frame()->mutable_images()->mutable_left(),
-                              bad_calibration.mutable_frame()->mutable_images()->mutable_right()}) {
-    im->set_raw(std::string(64 * 48, '\x10'));
-    im->set_width_px(64);
-    im->set_height_px(48);
-    im->set_channels(1);
-  }
+  // A frame of two uniform grey raw images of the given size.
+  const auto grey_frame = [](int width_px, int height_px) {
+    v1::ServoRequest request;
+    for (v1::StereoImage* im : {request.mutable_frame()->mutable_images()->mutable_left(),
+                                request.mutable_frame()->mutable_images()->mutable_right()}) {
+      im->set_raw(std::string(static_cast<std::size_t>(width_px * height_px), '\x10'));
+      im->set_width_px(width_px);
+      im->set_height_px(height_px);
+      im->set_channels(1);
+    }
+    return request;
+  };
+  requests.push_back(grey_frame(32, 24));  // the calibration says 64 x 48
+  v1::ServoRequest bad_calibration = grey_frame(64, 48);
   *bad_calibration.mutable_frame()->mutable_images()->mutable_calibration() = Rig(-5.0);
   requests.push_back(bad_calibration);
   v1::ServoRequest blank = bad_calibration;
