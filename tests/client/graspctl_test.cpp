@@ -15,6 +15,7 @@
 
 #include "client/local_server.h"
 #include "client/sqlite.h"
+#include "tests/client/graspctl_process.h"
 #include "tests/client/test_support.h"
 
 namespace graspd::client {
@@ -29,43 +30,14 @@ const std::string kQuickstart =
 constexpr int kQuickstartItems = 18;
 constexpr int kQuickstartTrials = 36;  // 2 candidates per item from the fake
 
-struct Result {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
+using Result = testing::GraspctlResult;
 
-// Starts graspctl with `args` in `dir` (stdout/stderr to files there) and GRASPD_BINARY set.
 pid_t Spawn(const TempDir& dir, const std::vector<std::string>& args) {
-  std::vector<std::string> argv = {GRASPCTL};
-  argv.insert(argv.end(), args.begin(), args.end());
-  std::vector<char*> pointers;
-  for (std::string& arg : argv)
-    pointers.push_back(arg.data());
-  pointers.push_back(nullptr);
-  const std::string out = dir.File("stdout.txt"), err = dir.File("stderr.txt");
-  pid_t pid = fork();
-  if (pid == 0) {
-    if (chdir(dir.path().c_str()) != 0) _exit(126);
-    setenv("GRASPD_BINARY", FAKE_GRASPD, 1);
-    int out_fd = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    int err_fd = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    dup2(out_fd, STDOUT_FILENO);
-    dup2(err_fd, STDERR_FILENO);
-    execv(pointers[0], pointers.data());
-    _exit(127);
-  }
-  return pid;
+  return testing::SpawnGraspctl(GRASPCTL, FAKE_GRASPD, dir, args);
 }
 
 Result Finish(const TempDir& dir, pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  Result result;
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  result.out = ReadText(dir.File("stdout.txt"));
-  result.err = ReadText(dir.File("stderr.txt"));
-  return result;
+  return testing::FinishGraspctl(dir, pid);
 }
 
 Result Graspctl(const TempDir& dir, const std::vector<std::string>& args) {

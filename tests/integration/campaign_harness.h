@@ -22,6 +22,7 @@
 
 #include "client/local_server.h"
 #include "client/sqlite.h"
+#include "tests/client/graspctl_process.h"
 #include "tests/client/test_support.h"
 
 namespace graspd::integration {
@@ -49,46 +50,14 @@ protocol:
   lift: {lift_height_m: 0.1, hold_s: 1.0}
 )";
 
-struct Result {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
+using Result = client::testing::GraspctlResult;
 
-// Starts graspctl with `args` in `dir` (stdout/stderr to files there); a local graspd it starts
-// is the real one, with two workers.
+// graspctl in `dir`; a local graspd it starts is the real one.
 inline pid_t SpawnGraspctl(const TempDir& dir, const std::vector<std::string>& args) {
-  std::vector<std::string> argv = {GRASPCTL};
-  argv.insert(argv.end(), args.begin(), args.end());
-  std::vector<char*> pointers;
-  for (std::string& arg : argv)
-    pointers.push_back(arg.data());
-  pointers.push_back(nullptr);
-  const std::string out = dir.File("stdout.txt"), err = dir.File("stderr.txt");
-  pid_t pid = fork();
-  if (pid == 0) {
-    if (chdir(dir.path().c_str()) != 0) _exit(126);
-    setenv("GRASPD_BINARY", GRASPD_BINARY, 1);
-    unsetenv("GRASPCTL_SERVER");
-    int out_fd = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    int err_fd = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    dup2(out_fd, STDOUT_FILENO);
-    dup2(err_fd, STDERR_FILENO);
-    execv(pointers[0], pointers.data());
-    _exit(127);
-  }
-  return pid;
+  return client::testing::SpawnGraspctl(GRASPCTL, GRASPD_BINARY, dir, args);
 }
 
-inline Result FinishGraspctl(const TempDir& dir, pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  Result result;
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  result.out = ReadText(dir.File("stdout.txt"));
-  result.err = ReadText(dir.File("stderr.txt"));
-  return result;
-}
+using client::testing::FinishGraspctl;
 
 inline Result RunGraspctl(const TempDir& dir, const std::vector<std::string>& args) {
   return FinishGraspctl(dir, SpawnGraspctl(dir, args));
