@@ -123,9 +123,14 @@ class HandArticulation {
 std::array<Eigen::Isometry3d, kHandLinkCount> CgaLinkPoses(const HandArticulation& hand,
                                                            const hand::HandState& state);
 
-// The same poses as the Bullet multibody built from `hand` computes them (forward kinematics
-// of the btMultiBody with the joint positions of `state`), for the agreement test.
+// How the hand is cut into btMultiBodies: one for the whole hand (the servo world), or one per
+// finger, each based at the palm (the trial rig: see server/sim/detail/hand_rig.h for why).
+enum class BulletHandLayout { kWholeHand, kPerFinger };
+
+// The same poses as the Bullet multibodies built from `hand` in `layout` compute them (forward
+// kinematics of each btMultiBody with the joint positions of `state`), for the agreement test.
 std::array<Eigen::Isometry3d, kHandLinkCount> BulletLinkPoses(const HandArticulation& hand,
-                                                              const hand::HandState& state);
+                                                              const hand::HandState& state,
+                                                              BulletHandLayout layout);
 
 }  // namespace graspd::sim

@@ -161,8 +161,9 @@ ServoWorld::Impl::Impl(const ServoSetup& s)
   const hand::JointLimits& lim = art.model().limits();
   const double hold = d.hold_torque_nm * h_;
   const double coupling_erp = sv.coupling_erp / sv.erp;  // Bullet multiplies the two
-  detail::SpreadDrive spread = detail::MakeSpreadDrive(body_.get(), initial.spread, lim,
-                                                       d.spread_torque_nm * h_, hold, coupling_erp);
+  detail::SpreadDrive spread =
+      detail::MakeSpreadDrive({body_.get(), kSpreadLink}, {body_.get(), detail::kMirrorLink},
+                              initial.spread, lim, d.spread_torque_nm * h_, hold, coupling_erp);
   spread_motor_ = Add(std::move(spread.motor));
   for (auto& constraint : spread.constraints)
     Add(std::move(constraint));

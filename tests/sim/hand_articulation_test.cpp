@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <random>
 #include <string>
+#include <utility>
 
 #include "server/hand/barrett_hand_model.h"
 
@@ -39,23 +40,31 @@ hand::HandState RandomState(const hand::BarrettHandModel& model, std::mt19937_64
   return s;
 }
 
-// Bullet's forward kinematics of the multibody equals the paper's motors at random states.
+// Bullet's forward kinematics of the multibodies equals the paper's motors at random states,
+// for the whole-hand body (servo world) and the per-finger bodies (trial rig) alike.
 TEST(HandArticulationTest, BulletFramesMatchCgaKinematics) {
-  for (const char* preset : {"bh8_282", "paper", "bh280_cad"}) {
-    const HandArticulation hand =
-        HandArticulation::FromModel(hand::BarrettHandModel::Builtin(preset));
-    std::mt19937_64 rng(5);
-    double worst = 0.0;
-    for (int n = 0; n < kRandomStates; ++n) {
-      const hand::HandState state = RandomState(hand.model(), rng);
-      const auto cga = CgaLinkPoses(hand, state);
-      const auto bullet = BulletLinkPoses(hand, state);
-      for (int i = 0; i < kHandLinkCount; ++i)
-        worst = std::max(worst, FrameDistance(cga[i], bullet[i]));
+  for (const auto& [layout, layout_name] :
+       {std::pair{BulletHandLayout::kWholeHand, "whole hand"},
+        std::pair{BulletHandLayout::kPerFinger, "per finger"}}) {
+    for (const char* preset : {"bh8_282", "paper", "bh280_cad"}) {
+      const HandArticulation hand =
+          HandArticulation::FromModel(hand::BarrettHandModel::Builtin(preset));
+      std::mt19937_64 rng(5);
+      double worst = 0.0;
+      for (int n = 0; n < kRandomStates; ++n) {
+        const hand::HandState state = RandomState(hand.model(), rng);
+        const auto cga = CgaLinkPoses(hand, state);
+        const auto bullet = BulletLinkPoses(hand, state, layout);
+        for (int i = 0; i < kHandLinkCount; ++i)
+          worst = std::max(worst, FrameDistance(cga[i], bullet[i]));
+      }
+      EXPECT_LT(worst, kFrameToleranceM) << preset << ", " << layout_name;
+      RecordProperty(std::string("worst_frame_error_m_") + preset +
+                         (layout == BulletHandLayout::kWholeHand ? "_whole" : "_per_finger"),
+                     std::to_string(worst));
+      std::printf("%s, %s: worst frame error %.3g m over %d states\n", preset, layout_name, worst,
+                  kRandomStates);
     }
-    EXPECT_LT(worst, kFrameToleranceM) << preset;
-    RecordProperty(std::string("worst_frame_error_m_") + preset, std::to_string(worst));
-    std::printf("%s: worst frame error %.3g m over %d states\n", preset, worst, kRandomStates);
   }
 }
 

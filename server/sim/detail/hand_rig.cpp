@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 #include <tuple>
+#include <vector>
 
 #include "server/common/check.h"
 #include "server/sim/sim_hand.h"
@@ -22,10 +24,12 @@ constexpr double kWormBacklash = 2e-3;
 constexpr double kNoUpperBound = 1e3;
 // A joint at its upper limit within this counts as there (rad).
 constexpr double kAtLimitTolerance = 1e-3;
-
-int BulletIndex(HandLink link) {
-  return static_cast<int>(link) - 1;
-}
+// How far a joint may pass a limit before the limit acts (rad). Bullet creates a limit row
+// whenever the joint is at or beyond its bound, and a resting finger sits exactly on its lower
+// stop (as does the spread of a power grasp): without the slack every such joint would cost the
+// solver a row setup (an articulated-body pass) and its sweeps every step while its motor
+// already holds it. 1 mrad is 0.1 mm at a fingertip.
+constexpr double kLimitSlack = 1e-3;
 
 std::unique_ptr<btBoxShape> MakeBox(const Eigen::Vector3d& half, double margin) {
   auto box = std::make_unique<btBoxShape>(ToBt(half));
@@ -35,24 +39,26 @@ std::unique_ptr<btBoxShape> MakeBox(const Eigen::Vector3d& half, double margin) 
 
 }  // namespace
 
-SpreadDrive MakeSpreadDrive(btMultiBody* body, double initial_spread_rad,
+SpreadDrive MakeSpreadDrive(BodyJoint f1_knuckle, BodyJoint f2_knuckle, double initial_spread_rad,
                             const hand::JointLimits& limits, double spread_impulse,
                             double hold_impulse, double coupling_erp) {
   SpreadDrive drive;
-  drive.motor = std::make_unique<btMultiBodyJointMotor>(body, kSpreadLink, 0.0, spread_impulse);
+  drive.motor = std::make_unique<btMultiBodyJointMotor>(f1_knuckle.body, f1_knuckle.link, 0.0,
+                                                        spread_impulse);
   drive.motor->setPositionTarget(initial_spread_rad, 1.0);
   drive.motor->setVelocityTarget(0.0, 1.0);
   drive.motor->setErp(kSpreadServoErp);
   auto mirror = std::make_unique<btMultiBodyGearConstraint>(
-      body, kMirrorLink, body, kSpreadLink, btVector3(0, 0, 0), btVector3(0, 0, 0),
-      btMatrix3x3::getIdentity(), btMatrix3x3::getIdentity());
+      f2_knuckle.body, f2_knuckle.link, f1_knuckle.body, f1_knuckle.link, btVector3(0, 0, 0),
+      btVector3(0, 0, 0), btMatrix3x3::getIdentity(), btMatrix3x3::getIdentity());
   mirror->setGearRatio(-1.0);  // q_F2 - q_F1 = 0
   mirror->setErp(coupling_erp);
   mirror->setMaxAppliedImpulse(hold_impulse);
   drive.constraints.push_back(std::move(mirror));
-  for (int link : {kSpreadLink, kMirrorLink}) {
-    auto limit = std::make_unique<btMultiBodyJointLimitConstraint>(body, link, limits.spread_lower,
-                                                                   limits.spread_upper);
+  for (const BodyJoint& knuckle : {f1_knuckle, f2_knuckle}) {
+    auto limit = std::make_unique<btMultiBodyJointLimitConstraint>(
+        knuckle.body, knuckle.link, limits.spread_lower - kLimitSlack,
+        limits.spread_upper + kLimitSlack);
     limit->setMaxAppliedImpulse(hold_impulse);
     drive.constraints.push_back(std::move(limit));
   }
@@ -94,16 +100,26 @@ HandShapes::~HandShapes() {
   children_.clear();
 }
 
-std::unique_ptr<btMultiBody> BuildHandMultiBody(const HandArticulation& hand,
+std::unique_ptr<btMultiBody> BuildHandChainBody(const HandArticulation& hand,
+                                                std::span<const HandLink> chain,
                                                 const hand::HandState& state,
                                                 const Eigen::Isometry3d& X_WH) {
   const LinkDescription& palm = hand.link(HandLink::kPalm);
-  auto body = std::make_unique<btMultiBody>(kMovingLinkCount, palm.mass_kg, ToBt(palm.inertia_B),
+  auto body = std::make_unique<btMultiBody>(static_cast<int>(chain.size()), palm.mass_kg,
+                                            ToBt(palm.inertia_B),
                                             /*fixedBase=*/false, /*canSleep=*/false);
   body->setBaseWorldTransform(ToBt(X_WH));  // the palm's body frame is H
-  for (int i = 1; i < kHandLinkCount; ++i) {
-    const LinkDescription& link = hand.links()[static_cast<std::size_t>(i)];
+  const auto index_in_chain = [&](HandLink link) {
+    const auto it = std::find(chain.begin(), chain.end(), link);
+    GRASPD_INVARIANT(link == HandLink::kPalm || it != chain.end(),
+                     "a link's parent is in its chain");
+    return link == HandLink::kPalm ? -1 : static_cast<int>(it - chain.begin());
+  };
+  for (std::size_t i = 0; i < chain.size(); ++i) {
+    const LinkDescription& link = hand.link(chain[i]);
     const LinkDescription& parent = hand.link(link.parent);
+    const int parent_index = index_in_chain(link.parent);
+    GRASPD_INVARIANT(parent_index < static_cast<int>(i), "a chain lists parents first");
     const Eigen::Matrix3d R_HB = link.X_HB.linear();
     const Eigen::Matrix3d R_HP = parent.X_HB.linear();
     // Bullet's rotParentToThis maps parent-body coordinates to this body's.
@@ -115,13 +131,13 @@ std::unique_ptr<btMultiBody> BuildHandMultiBody(const HandArticulation& hand,
     const Eigen::Vector3d pivot_to_com = R_HB.transpose() * (link.X_HB.translation() - link.p_HJ);
     // The drive's reflected inertia acts about the joint axis, which is B's z axis.
     const Eigen::Vector3d inertia = link.inertia_B + link.armature_kg_m2 * Eigen::Vector3d::UnitZ();
-    body->setupRevolute(i - 1, link.mass_kg, ToBt(inertia), BulletIndex(link.parent),
+    body->setupRevolute(static_cast<int>(i), link.mass_kg, ToBt(inertia), parent_index,
                         parent_to_this, ToBt(axis_B), ToBt(parent_com_to_pivot), ToBt(pivot_to_com),
                         /*disableParentCollision=*/true);
   }
   body->finalizeMultiDof();
-  for (int i = 1; i < kHandLinkCount; ++i) {
-    body->setJointPos(i - 1, HandArticulation::JointAngle(static_cast<HandLink>(i), state));
+  for (std::size_t i = 0; i < chain.size(); ++i) {
+    body->setJointPos(static_cast<int>(i), HandArticulation::JointAngle(chain[i], state));
   }
   // The links touch each other only at their joints; the hand never grasps itself.
   body->setHasSelfCollision(false);
@@ -129,6 +145,27 @@ std::unique_ptr<btMultiBody> BuildHandMultiBody(const HandArticulation& hand,
   body->setLinearDamping(0.0);
   body->setAngularDamping(0.0);
   return body;
+}
+
+std::unique_ptr<btMultiBody> BuildHandMultiBody(const HandArticulation& hand,
+                                                const hand::HandState& state,
+                                                const Eigen::Isometry3d& X_WH) {
+  std::array<HandLink, kMovingLinkCount> all{};
+  for (int i = 1; i < kHandLinkCount; ++i)
+    all[static_cast<std::size_t>(i - 1)] = static_cast<HandLink>(i);
+  return BuildHandChainBody(hand, all, state, X_WH);
+}
+
+std::span<const HandLink> FingerChain(int finger) {
+  static constexpr std::array<HandLink, 3> kF1 = {HandLink::kF1Knuckle, HandLink::kF1Proximal,
+                                                  HandLink::kF1Distal};
+  static constexpr std::array<HandLink, 3> kF2 = {HandLink::kF2Knuckle, HandLink::kF2Proximal,
+                                                  HandLink::kF2Distal};
+  static constexpr std::array<HandLink, 2> kF3 = {HandLink::kF3Proximal, HandLink::kF3Distal};
+  GRASPD_INVARIANT(finger >= 0 && finger < 3, "finger index in 0..2");
+  if (finger == 0) return kF1;
+  if (finger == 1) return kF2;
+  return kF3;
 }
 
 template <typename T>
@@ -156,69 +193,87 @@ HandRig::HandRig(const SimHand& hand, const HandDriveSettings& drive, const Solv
                  const Eigen::Isometry3d& X_WH, double friction, double torsional_friction_m,
                  int group, int mask)
     : hand_(hand.articulation()), drive_(drive), h_(solver.time_step_s), world_(world) {
-  body_ = BuildHandMultiBody(hand_, initial, X_WH);
-  world_->addMultiBody(body_.get());
-  for (int i = -1; i < kMovingLinkCount; ++i) {
-    auto collider = std::make_unique<btMultiBodyLinkCollider>(body_.get(), i);
-    collider->setCollisionShape(hand.shapes().shape(static_cast<HandLink>(i + 1)));
-    collider->setFriction(friction);
-    collider->setRestitution(0.0);
-    collider->setRollingFriction(0.0);
-    collider->setSpinningFriction(torsional_friction_m);  // times the object's mu (trial.h)
-    collider->setUserIndex(i + 1);
-    collider->setActivationState(DISABLE_DEACTIVATION);
-    world_->addCollisionObject(collider.get(), group, mask);
-    if (i < 0) {
-      body_->setBaseCollider(collider.get());
-    } else {
-      body_->getLink(i).m_collider = collider.get();
+  for (int k = 0; k < 3; ++k) {
+    const std::span<const HandLink> chain = FingerChain(k);
+    auto& body = bodies_[static_cast<std::size_t>(k)];
+    body = BuildHandChainBody(hand_, chain, initial, X_WH);
+    world_->addMultiBody(body.get());
+    const bool with_palm = k == 2;  // the palm's collider rides on F3's base
+    if (!with_palm) {
+      // Bullet reads a base's kinematic flag off its collider, so F1's and F2's bases get one
+      // too, kept out of the world (the palm collides once, as F3's base).
+      auto stand = std::make_unique<btMultiBodyLinkCollider>(body.get(), -1);
+      stand->setCollisionShape(hand.shapes().shape(HandLink::kPalm));
+      body->setBaseCollider(stand.get());
+      unlisted_bases_.push_back(std::move(stand));
     }
-    colliders_.push_back(std::move(collider));
+    for (int i = with_palm ? -1 : 0; i < static_cast<int>(chain.size()); ++i) {
+      const HandLink link = i < 0 ? HandLink::kPalm : chain[static_cast<std::size_t>(i)];
+      auto collider = std::make_unique<btMultiBodyLinkCollider>(body.get(), i);
+      collider->setCollisionShape(hand.shapes().shape(link));
+      collider->setFriction(friction);
+      collider->setRestitution(0.0);
+      collider->setRollingFriction(0.0);
+      collider->setSpinningFriction(torsional_friction_m);  // times the object's mu (trial.h)
+      collider->setUserIndex(static_cast<int>(link));
+      collider->setActivationState(DISABLE_DEACTIVATION);
+      world_->addCollisionObject(collider.get(), group, mask);
+      if (i < 0) {
+        body->setBaseCollider(collider.get());
+      } else {
+        body->getLink(i).m_collider = collider.get();
+      }
+      colliders_.push_back(std::move(collider));
+    }
   }
-  body_->setBaseDynamicType(btCollisionObject::CF_KINEMATIC_OBJECT);
+  for (auto& body : bodies_)
+    body->setBaseDynamicType(btCollisionObject::CF_KINEMATIC_OBJECT);
   SetPalmMotion(X_WH, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
 
   const hand::JointLimits& limits = hand_.model().limits();
   const double hold = drive_.hold_torque_nm * h_;
   const double coupling_erp = solver.coupling_erp / solver.erp;  // Bullet multiplies the two
 
-  SpreadDrive spread = MakeSpreadDrive(body_.get(), initial.spread, limits,
-                                       drive_.spread_torque_nm * h_, hold, coupling_erp);
+  SpreadDrive spread = MakeSpreadDrive({bodies_[0].get(), 0}, {bodies_[1].get(), 0}, initial.spread,
+                                       limits, drive_.spread_torque_nm * h_, hold, coupling_erp);
   Add(std::move(spread.motor));
   for (auto& constraint : spread.constraints)
     Add(std::move(constraint));
 
   for (int k = 0; k < 3; ++k) {
     Finger& f = fingers_[static_cast<std::size_t>(k)];
-    f.proximal = kProximalLink[static_cast<std::size_t>(k)];
+    f.body = bodies_[static_cast<std::size_t>(k)].get();
+    const std::span<const HandLink> chain = FingerChain(k);
+    f.proximal = static_cast<int>(chain.size()) - 2;  // each chain ends proximal, distal
     f.distal = f.proximal + 1;
     // At rest the worm holds the finger (velocity 0 up to hold_torque_nm).
-    f.proximal_motor = Add(std::make_unique<btMultiBodyJointMotor>(body_.get(), f.proximal, 0.0,
+    f.proximal_motor = Add(std::make_unique<btMultiBodyJointMotor>(f.body, f.proximal, 0.0,
                                                                    drive_.hold_torque_nm * h_));
     // The distal motor drives J3 after breakaway only; until then it stays out of the world (a
     // row with no impulse still costs the solver its setup, an articulated-body pass per step).
-    f.distal_motor = Add(std::make_unique<btMultiBodyJointMotor>(body_.get(), f.distal, 0.0, 0.0),
+    f.distal_motor = Add(std::make_unique<btMultiBodyJointMotor>(f.body, f.distal, 0.0, 0.0),
                          /*in_world=*/false);
     auto coupling = std::make_unique<btMultiBodyGearConstraint>(
-        body_.get(), f.distal, body_.get(), f.proximal, btVector3(0, 0, 0), btVector3(0, 0, 0),
+        f.body, f.distal, f.body, f.proximal, btVector3(0, 0, 0), btVector3(0, 0, 0),
         btMatrix3x3::getIdentity(), btMatrix3x3::getIdentity());
     coupling->setGearRatio(-hand_.model().drivetrain().CouplingRatio());  // q3 - q2 / 3 = 0
     coupling->setErp(coupling_erp);
     coupling->setMaxAppliedImpulse(hold);
     f.coupling = Add(std::move(coupling));
     f.proximal_limit = Add(std::make_unique<btMultiBodyJointLimitConstraint>(
-        body_.get(), f.proximal, limits.proximal_lower, limits.proximal_upper));
+        f.body, f.proximal, limits.proximal_lower - kLimitSlack,
+        limits.proximal_upper + kLimitSlack));
     f.proximal_limit->setMaxAppliedImpulse(hold);
     f.distal_limit = Add(std::make_unique<btMultiBodyJointLimitConstraint>(
-        body_.get(), f.distal, limits.distal_lower, limits.distal_upper));
+        f.body, f.distal, limits.distal_lower - kLimitSlack, limits.distal_upper + kLimitSlack));
     f.distal_limit->setMaxAppliedImpulse(hold);
     // The self-locking worm (Ratchet): a lower bound that follows the driven joint up, with no
     // upper bound of its own (the joint stops above are the limits').
     for (const auto& [lock, link, lower] :
          {std::tuple{&f.proximal_lock, f.proximal, limits.proximal_lower},
           std::tuple{&f.distal_lock, f.distal, limits.distal_lower}}) {
-      *lock = Add(std::make_unique<btMultiBodyJointLimitConstraint>(body_.get(), link, lower,
-                                                                    kNoUpperBound));
+      *lock = Add(std::make_unique<btMultiBodyJointLimitConstraint>(
+          f.body, link, lower - kWormBacklash, kNoUpperBound));
       (*lock)->setMaxAppliedImpulse(drive_.lock_torque_nm * h_);
     }
   }
@@ -231,19 +286,22 @@ HandRig::~HandRig() {
   for (auto it = colliders_.rbegin(); it != colliders_.rend(); ++it) {
     world_->removeCollisionObject(it->get());
   }
-  world_->removeMultiBody(body_.get());
+  for (auto it = bodies_.rbegin(); it != bodies_.rend(); ++it)
+    world_->removeMultiBody(it->get());
 }
 
 void HandRig::SetPalmMotion(const Eigen::Isometry3d& X_WH, const Eigen::Vector3d& v_W,
                             const Eigen::Vector3d& omega_W) {
   const btTransform X = ToBt(X_WH);
-  body_->setBaseWorldTransform(X);
-  body_->setInterpolateBaseWorldTransform(X);
-  body_->setBaseVel(ToBt(v_W));
-  body_->setBaseOmega(ToBt(omega_W));
-  // The colliders follow now, so that collision detection sees the palm where it is.
-  body_->forwardKinematics(world_to_local_, local_origin_);
-  body_->updateCollisionObjectWorldTransforms(world_to_local_, local_origin_);
+  for (auto& body : bodies_) {
+    body->setBaseWorldTransform(X);
+    body->setInterpolateBaseWorldTransform(X);
+    body->setBaseVel(ToBt(v_W));
+    body->setBaseOmega(ToBt(omega_W));
+    // The colliders follow now, so that collision detection sees the palm where it is.
+    body->forwardKinematics(world_to_local_, local_origin_);
+    body->updateCollisionObjectWorldTransforms(world_to_local_, local_origin_);
+  }
 }
 
 void HandRig::StartClosing(const std::array<bool, 3>& fingers, double proximal_speed) {
@@ -281,8 +339,8 @@ void HandRig::UpdateDrive(double dt, const std::array<bool, 3>& proximal_contact
   for (int k = 0; k < 3; ++k) {
     Finger& f = fingers_[static_cast<std::size_t>(k)];
     if (!f.closing) continue;
-    const double qp = body_->getJointPos(f.proximal);
-    const double vp = body_->getJointVel(f.proximal), vd = body_->getJointVel(f.distal);
+    const double qp = f.body->getJointPos(f.proximal);
+    const double vp = f.body->getJointVel(f.proximal), vd = f.body->getJointVel(f.distal);
     const bool still = std::abs(vp) < s && std::abs(vd) < s;
     f.stall_timer = still ? f.stall_timer + dt : 0.0;
     const bool stalled = f.stall_timer >= drive_.stall_time_s;
@@ -313,7 +371,7 @@ void HandRig::Ratchet(Finger& f) {
   // gear); after breakaway J3 (J2 is held by its worm).
   btMultiBodyJointLimitConstraint* limit = f.broken ? f.distal_lock : f.proximal_lock;
   const int link = f.broken ? f.distal : f.proximal;
-  limit->setLowerBound(std::max(limit->getLowerBound(), body_->getJointPos(link) - kWormBacklash));
+  limit->setLowerBound(std::max(limit->getLowerBound(), f.body->getJointPos(link) - kWormBacklash));
 }
 
 bool HandRig::AllClosingStalled() const {
@@ -323,31 +381,35 @@ bool HandRig::AllClosingStalled() const {
 
 hand::HandState HandRig::State() const {
   hand::HandState state;
-  state.spread = body_->getJointPos(kSpreadLink);
+  state.spread = bodies_[0]->getJointPos(0);  // F1's knuckle
   for (int k = 0; k < 3; ++k) {
     const Finger& f = fingers_[static_cast<std::size_t>(k)];
-    state.proximal[static_cast<std::size_t>(k)] = body_->getJointPos(f.proximal);
-    state.distal[static_cast<std::size_t>(k)] = body_->getJointPos(f.distal);
+    state.proximal[static_cast<std::size_t>(k)] = f.body->getJointPos(f.proximal);
+    state.distal[static_cast<std::size_t>(k)] = f.body->getJointPos(f.distal);
     state.breakaway[static_cast<std::size_t>(k)] = f.broken;
   }
   return state;
 }
 
 Eigen::Isometry3d HandRig::PalmPose() const {
-  return FromBt(body_->getBaseWorldTransform());
+  return FromBt(bodies_[2]->getBaseWorldTransform());
 }
 
 double HandRig::MaxJointSpeed() const {
   double m = 0.0;
-  for (int i = 0; i < body_->getNumLinks(); ++i)
-    m = std::max(m, std::abs(body_->getJointVel(i)));
+  for (const auto& body : bodies_) {
+    for (int i = 0; i < body->getNumLinks(); ++i)
+      m = std::max(m, std::abs(body->getJointVel(i)));
+  }
   return m;
 }
 
 bool HandRig::IsFinite() const {
-  for (int i = 0; i < body_->getNumLinks(); ++i) {
-    if (!std::isfinite(body_->getJointPos(i)) || !std::isfinite(body_->getJointVel(i))) {
-      return false;
+  for (const auto& body : bodies_) {
+    for (int i = 0; i < body->getNumLinks(); ++i) {
+      if (!std::isfinite(body->getJointPos(i)) || !std::isfinite(body->getJointVel(i))) {
+        return false;
+      }
     }
   }
   return true;
@@ -367,18 +429,33 @@ std::shared_ptr<const SimHand> SimHand::Create(const hand::BarrettHandModel& mod
 }
 
 std::array<Eigen::Isometry3d, kHandLinkCount> BulletLinkPoses(const HandArticulation& hand,
-                                                              const hand::HandState& state) {
-  std::unique_ptr<btMultiBody> body =
-      detail::BuildHandMultiBody(hand, state, Eigen::Isometry3d::Identity());
-  btAlignedObjectArray<btQuaternion> world_to_local;
-  btAlignedObjectArray<btVector3> local_origin;
-  body->forwardKinematics(world_to_local, local_origin);
+                                                              const hand::HandState& state,
+                                                              BulletHandLayout layout) {
+  std::array<HandLink, kMovingLinkCount> all{};
+  for (int i = 1; i < kHandLinkCount; ++i)
+    all[static_cast<std::size_t>(i - 1)] = static_cast<HandLink>(i);
+  std::vector<std::span<const HandLink>> chains;
+  if (layout == BulletHandLayout::kWholeHand) {
+    chains.push_back(all);
+  } else {
+    for (int k = 0; k < 3; ++k)
+      chains.push_back(detail::FingerChain(k));
+  }
   std::array<Eigen::Isometry3d, kHandLinkCount> out;
-  out[0] = Eigen::Isometry3d::Identity();
-  for (int i = 1; i < kHandLinkCount; ++i) {
-    const LinkDescription& link = hand.links()[static_cast<std::size_t>(i)];
-    const btTransform X_WB(world_to_local[i].inverse(), local_origin[i]);
-    out[static_cast<std::size_t>(i)] = detail::FromBt(X_WB) * link.X_HB.inverse() * link.X_HL;
+  out.fill(Eigen::Isometry3d::Identity());  // the palm; every link is overwritten below
+  for (const std::span<const HandLink> chain : chains) {
+    std::unique_ptr<btMultiBody> body =
+        detail::BuildHandChainBody(hand, chain, state, Eigen::Isometry3d::Identity());
+    btAlignedObjectArray<btQuaternion> world_to_local;
+    btAlignedObjectArray<btVector3> local_origin;
+    body->forwardKinematics(world_to_local, local_origin);
+    for (std::size_t i = 0; i < chain.size(); ++i) {
+      const LinkDescription& link = hand.link(chain[i]);
+      const int slot = static_cast<int>(i) + 1;  // slot 0 is the base
+      const btTransform X_WB(world_to_local[slot].inverse(), local_origin[slot]);
+      out[static_cast<std::size_t>(chain[i])] =
+          detail::FromBt(X_WB) * link.X_HB.inverse() * link.X_HL;
+    }
   }
   return out;
 }

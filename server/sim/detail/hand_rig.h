@@ -3,9 +3,19 @@
 //
 // Internal to server/sim (includes Bullet).
 //
-// Base. The palm is the multibody's base, kinematic (CF_KINEMATIC_OBJECT): the trial protocol
-// sets its pose and velocity before every physics step, contacts see that velocity, and no
-// force moves it (the arm is infinitely stiff).
+// Bodies. Each finger is a btMultiBody of its own: F1 and F2 knuckle -> proximal -> distal,
+// F3 proximal -> distal, each with a kinematic base (CF_KINEMATIC_OBJECT) at the palm frame H
+// that the trial protocol moves (pose and velocity before every physics step; contacts see that
+// velocity; no force moves it: the arm is infinitely stiff). The palm's collider is F3's base.
+// Why three bodies and not one: with a kinematic palm the fingers share no dynamics (the palm
+// takes no reaction), so the split changes no motion (only the solver's row order), but
+// Bullet's multibody solver pays, for every constraint row (each contact's normal, friction and
+// torsional rows, every motor, limit and gear), an articulated-body pass over all links of the
+// row's body and sweeps over its degrees of freedom: 2-3 links and 8-9 DoF per finger instead
+// of 8 links and 14 DoF. Measured with bench/sim/sim_bench, the one-body build beside this one
+// in the same session: a free hand's step 25.5 -> 17.6 us, the cylinder lift trial at 240 Hz
+// 24.1 -> 31.3 trials/s. The one coupling between fingers, the spread mirror (F2 = F1), is a
+// gear constraint between two bodies.
 //
 // Drives, per finger (drivetrain.h of server/hand for the mechanism):
 //  * at rest (not closing): a velocity-0 motor on J2 with hold_torque_nm (the self-locking
@@ -31,6 +41,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "server/hand/hand_state.h"
@@ -44,10 +55,17 @@ class SimHand;
 
 namespace graspd::sim::detail {
 
-// Multibody link indices (link i is HandLink i + 1): the two spread knuckles, the proximal links.
+// Link indices of the whole-hand multibody (BuildHandMultiBody: link i is HandLink i + 1), used
+// by the servo world: the two spread knuckles, the proximal links.
 inline constexpr int kSpreadLink = 0;  // F1 knuckle
 inline constexpr int kMirrorLink = 3;  // F2 knuckle
 inline constexpr std::array<int, 3> kProximalLink = {1, 4, 6};
+
+// A joint as (multibody, link index).
+struct BodyJoint {
+  btMultiBody* body = nullptr;
+  int link = 0;
+};
 
 // The spread drive of every BH8 world (trial rig and servo world): a position servo on F1's
 // spread joint, F2's mirrored by a gear constraint (ratio -1, its ERP raised by coupling_erp),
@@ -57,7 +75,7 @@ struct SpreadDrive {
   std::unique_ptr<btMultiBodyJointMotor> motor;
   std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints;
 };
-SpreadDrive MakeSpreadDrive(btMultiBody* body, double initial_spread_rad,
+SpreadDrive MakeSpreadDrive(BodyJoint f1_knuckle, BodyJoint f2_knuckle, double initial_spread_rad,
                             const hand::JointLimits& limits, double spread_impulse,
                             double hold_impulse, double coupling_erp);
 
@@ -73,11 +91,20 @@ class HandShapes {
   std::array<btCollisionShape*, kHandLinkCount> by_link_{};
 };
 
-// The multibody of `hand` (in no world), its joints at `state`, its base at X_WH; link i of the
-// multibody is HandLink i + 1.
+// A multibody of `hand` (in no world) whose base is the palm at X_WH and whose links are
+// `chain`, in order, each after its parent (the palm or an earlier link of the chain), the
+// joints at `state`.
+std::unique_ptr<btMultiBody> BuildHandChainBody(const HandArticulation& hand,
+                                                std::span<const HandLink> chain,
+                                                const hand::HandState& state,
+                                                const Eigen::Isometry3d& X_WH);
+// The whole hand as one multibody: link i is HandLink i + 1.
 std::unique_ptr<btMultiBody> BuildHandMultiBody(const HandArticulation& hand,
                                                 const hand::HandState& state,
                                                 const Eigen::Isometry3d& X_WH);
+// The trial rig's finger bodies: finger k's chain (F1, F2: knuckle, proximal, distal; F3:
+// proximal, distal), its base the palm.
+std::span<const HandLink> FingerChain(int finger);
 
 // User index carried by every hand collider: the HandLink. The object carries kObjectIndex.
 inline constexpr int kObjectIndex = 100;
@@ -113,7 +140,6 @@ class HandRig {
   Eigen::Isometry3d PalmPose() const;
   double MaxJointSpeed() const;
   bool IsFinite() const;
-  btMultiBody* body() const { return body_.get(); }
 
  private:
   struct Finger {
@@ -123,7 +149,8 @@ class HandRig {
     double speed = 0.0;
     double stall_timer = 0.0;
     double break_timer = 0.0;
-    int proximal = 0, distal = 0;  // multibody link indices
+    btMultiBody* body = nullptr;   // this finger's multibody
+    int proximal = 0, distal = 0;  // its link indices
     btMultiBodyJointMotor* proximal_motor = nullptr;
     btMultiBodyJointMotor* distal_motor = nullptr;
     btMultiBodyGearConstraint* coupling = nullptr;
@@ -145,8 +172,9 @@ class HandRig {
   HandDriveSettings drive_;
   double h_;  // physics step, s: torques become impulses per step
   btMultiBodyDynamicsWorld* world_;
-  std::unique_ptr<btMultiBody> body_;
-  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders_;
+  std::array<std::unique_ptr<btMultiBody>, 3> bodies_;                    // F1, F2, F3
+  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders_;       // in the world
+  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> unlisted_bases_;  // F1's, F2's: not
   std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints_;
   std::vector<btMultiBodyConstraint*> in_world_;  // those of constraints_ in the world, in order
   std::array<Finger, 3> fingers_;
