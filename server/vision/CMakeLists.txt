@@ -17,6 +17,7 @@ graspd_library(graspd_vision
     synthetic_renderer.cpp
     detail/contour.cpp
     detail/contour_fit.cpp
+    detail/outline_coverage.cpp
     detail/yaml_fields.cpp
     detail/rasterizer.cpp
   PUBLIC_DEPS graspd_geometry graspd_hand Eigen3::Eigen absl::status absl::statusor graspd_common

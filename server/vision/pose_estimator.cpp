@@ -22,6 +22,7 @@ constexpr double kMinInViewFraction = 0.3;  // of contour samples, else kOutOfVi
 constexpr int kMinMatches = 12;             // both cameras, for a 6-DoF fit
 constexpr double kInlierHubers = 3.0;       // residuals within this many huber_px are inliers
 constexpr double kGoldenAngle = 2.399963229728653;  // pi (3 - sqrt 5), for the axis spiral
+constexpr int kExtremeDirections = 512;             // for the ROI's extreme vertices
 
 // Result of one refinement.
 struct Fit {
@@ -32,6 +33,35 @@ struct Fit {
   int matches = 0;
   int iterations = 0;
 };
+
+// The vertices farthest along each of `directions` spiral directions: nearly all corners of
+// the convex hull, so their projections span the projected mesh's bounding box (to a small
+// fraction of a pixel on a fine mesh) at a few hundred projections instead of a contour.
+std::vector<Eigen::Vector3d> ExtremeVertices(const std::vector<Eigen::Vector3d>& vertices,
+                                             int directions) {
+  std::vector<std::size_t> chosen;
+  for (int k = 0; k < directions && !vertices.empty(); ++k) {
+    const double z = 1.0 - (2.0 * k + 1.0) / directions;
+    const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
+    const Eigen::Vector3d d(r * std::cos(kGoldenAngle * k), r * std::sin(kGoldenAngle * k), z);
+    std::size_t best = 0;
+    double best_value = d.dot(vertices[0]);
+    for (std::size_t i = 1; i < vertices.size(); ++i) {
+      const double value = d.dot(vertices[i]);
+      if (value > best_value) {
+        best = i;
+        best_value = value;
+      }
+    }
+    chosen.push_back(best);
+  }
+  std::sort(chosen.begin(), chosen.end());
+  chosen.erase(std::unique(chosen.begin(), chosen.end()), chosen.end());
+  std::vector<Eigen::Vector3d> out;
+  for (std::size_t i : chosen)
+    out.push_back(vertices[i]);
+  return out;
+}
 
 bool IsRigid(const Eigen::Isometry3d& X) {
   if (!X.matrix().allFinite()) return false;
@@ -115,6 +145,7 @@ struct StereoPoseEstimator::Impl {
   std::shared_ptr<const geometry::ObjectModel> model;
   ObjectSymmetry symmetry = ObjectSymmetry::kNone;
   detail::ContourMesh contour_mesh;
+  std::vector<Eigen::Vector3d> extreme_vertices_O;     // of contour_mesh, for the ROI
   geometry::TriangleMesh coarse_mesh;                  // for the overlap scores of the coarse start
   Eigen::Vector3d centre_O = Eigen::Vector3d::Zero();  // bounding-box centre
   double radius_m = 0.0;                               // bounding sphere about centre_O
@@ -129,6 +160,7 @@ struct StereoPoseEstimator::Impl {
     for (const Eigen::Vector3d& v : contour_mesh.mesh.vertices) {
       radius_m = std::max(radius_m, (v - centre_O).norm());
     }
+    extreme_vertices_O = ExtremeVertices(contour_mesh.mesh.vertices, kExtremeDirections);
   }
 
   // The frame's checks; on success fills the views' cameras and X_C_W.
@@ -141,8 +173,9 @@ struct StereoPoseEstimator::Impl {
   Fit Refine(const Eigen::Isometry3d& X0, const std::vector<detail::FitView>& views,
              double first_range_px, int max_outer) const;
   // Residuals at X with the final search range: rms, edge and in-view fractions.
+  // `trackers`: one per view, the full scans' state of the refinement that ended at X.
   void Measure(const Eigen::Isometry3d& X, const std::vector<detail::FitView>& views,
-               Fit& fit) const;
+               std::vector<detail::SilhouetteTracker>& trackers, Fit& fit) const;
   PoseEstimate Finish(const Fit& fit, bool coarse) const;
   PoseEstimate CoarseStart(const StereoFrame& frame, std::vector<detail::FitView>& views) const;
 };
@@ -174,24 +207,26 @@ void StereoPoseEstimator::Impl::ComputeViews(const StereoFrame& frame,
     detail::FitView& view = views[c];
     detail::PixelRect rect{0, 0, view.camera->width, view.camera->height};
     if (X_W_O != nullptr) {
-      // The outline of the model at the prior, widened by the search range: every sample the
-      // edge search can read lies inside.
-      thread_local std::vector<detail::ContourSample> outline;
-      detail::ExtractContour(contour_mesh, *view.camera, view.X_C_W * *X_W_O,
-                             2.0 * options.contour_spacing_px, options.max_contour_points, outline);
-      if (!outline.empty()) {
-        double u0 = 1e300, v0 = 1e300, u1 = -1e300, v1 = -1e300;
-        for (const detail::ContourSample& sample : outline) {
-          u0 = std::min(u0, sample.u.x());
-          v0 = std::min(v0, sample.u.y());
-          u1 = std::max(u1, sample.u.x());
-          v1 = std::max(v1, sample.u.y());
-        }
+      // The box of the model's projection at the prior (its extreme vertices' projections),
+      // widened by the search range: every sample the edge search can read lies inside.
+      const Eigen::Isometry3d X_C_O = view.X_C_W * *X_W_O;
+      double u0 = 1e300, v0 = 1e300, u1 = -1e300, v1 = -1e300;
+      for (const Eigen::Vector3d& p_O : extreme_vertices_O) {
+        const auto u = view.camera->Project(X_C_O * p_O);
+        if (!u) continue;
+        u0 = std::min(u0, u->x());
+        v0 = std::min(v0, u->y());
+        u1 = std::max(u1, u->x());
+        v1 = std::max(v1, u->y());
+      }
+      if (u0 <= u1) {
         const double margin = options.search_range_px + kRoiMargin_px;
-        const int x0 = static_cast<int>(std::floor(u0 - margin));
-        const int y0 = static_cast<int>(std::floor(v0 - margin));
-        rect = {x0, y0, static_cast<int>(std::ceil(u1 + margin)) - x0 + 1,
-                static_cast<int>(std::ceil(v1 + margin)) - y0 + 1};
+        // Clamped before the cast: a vertex near the camera plane projects arbitrarily far.
+        const auto pixel = [](double x) { return std::clamp(x, -1e6, 1e6); };
+        const int x0 = static_cast<int>(std::floor(pixel(u0 - margin)));
+        const int y0 = static_cast<int>(std::floor(pixel(v0 - margin)));
+        rect = {x0, y0, static_cast<int>(std::ceil(pixel(u1 + margin))) - x0 + 1,
+                static_cast<int>(std::ceil(pixel(v1 + margin))) - y0 + 1};
       }
     }
     detail::ComputeCoverage(*images[c], segmentation, rect, view.coverage);
@@ -199,14 +234,17 @@ void StereoPoseEstimator::Impl::ComputeViews(const StereoFrame& frame,
 }
 
 void StereoPoseEstimator::Impl::Measure(const Eigen::Isometry3d& X,
-                                        const std::vector<detail::FitView>& views, Fit& fit) const {
+                                        const std::vector<detail::FitView>& views,
+                                        std::vector<detail::SilhouetteTracker>& trackers,
+                                        Fit& fit) const {
   int samples = 0, in_view = 0, found = 0, inliers = 0;
   double sum2 = 0.0;
   std::vector<detail::ContourSample> contour;
   const double inlier_px = kInlierHubers * options.huber_px;
-  for (const detail::FitView& view : views) {
+  for (std::size_t c = 0; c < views.size(); ++c) {
+    const detail::FitView& view = views[c];
     detail::ExtractContour(contour_mesh, *view.camera, view.X_C_W * X, options.contour_spacing_px,
-                           options.max_contour_points, contour);
+                           options.max_contour_points, contour, nullptr, &trackers[c]);
     if (!contour_mesh.convex)
       detail::KeepOuterContour(contour_mesh, *view.camera, view.X_C_W * X, contour);
     samples += static_cast<int>(contour.size());
@@ -236,11 +274,12 @@ Fit StereoPoseEstimator::Impl::Refine(const Eigen::Isometry3d& X0,
   double range = first_range_px;
   std::vector<detail::ContourSample> contour;
   std::vector<std::vector<detail::EdgeMatch>> matches(views.size());
-  // Non-convex meshes: the outer-boundary test rasterizes the mesh, so it runs every
-  // kOuterTestPeriod iterations; in between only edges near the last outer contour are used.
+  // Non-convex meshes: the outer-boundary test and the full face scan run every
+  // kOuterTestPeriod iterations; in between only edges near the last outer contour are tested.
   constexpr int kOuterTestPeriod = 3;
   constexpr int kNeighbourRings = 2;
-  std::vector<std::vector<char>> near_outer(views.size());
+  std::vector<std::vector<int>> near_outer(views.size());  // edges, per view
+  std::vector<detail::SilhouetteTracker> trackers(views.size());
   bool force_outer_test = false;  // convergence counts only after a full outer test
   int iteration = 0;
   for (; iteration < max_outer; ++iteration) {
@@ -254,10 +293,15 @@ Fit StereoPoseEstimator::Impl::Refine(const Eigen::Isometry3d& X0,
           (iteration % kOuterTestPeriod == 0 || force_outer_test || iteration + 1 == max_outer);
       detail::ExtractContour(contour_mesh, *view.camera, view.X_C_W * X, options.contour_spacing_px,
                              options.max_contour_points, contour,
-                             contour_mesh.convex || test_outer ? nullptr : &near_outer[c]);
+                             contour_mesh.convex || test_outer ? nullptr : &near_outer[c],
+                             &trackers[c]);
       if (test_outer) {
         detail::KeepOuterContour(contour_mesh, *view.camera, view.X_C_W * X, contour);
-        detail::FlagContourNeighbourhood(contour_mesh, contour, kNeighbourRings, near_outer[c]);
+        // Only an iteration without the test reads the neighbourhood (a forced test merely
+        // leaves it unread).
+        const int next = iteration + 1;
+        if (next % kOuterTestPeriod != 0 && next + 1 < max_outer)
+          detail::ContourNeighbourhood(contour_mesh, contour, kNeighbourRings, near_outer[c]);
       }
       for (const detail::ContourSample& s : contour) {
         double d = 0.0;
@@ -291,7 +335,7 @@ Fit StereoPoseEstimator::Impl::Refine(const Eigen::Isometry3d& X0,
   }
   fit.X_W_O = X;
   fit.iterations = iteration;
-  Measure(X, views, fit);
+  Measure(X, views, trackers, fit);
   return fit;
 }
 
@@ -533,7 +577,9 @@ PoseEstimate StereoPoseEstimator::Estimate(
       out.message = std::string(s.message());
       return out;
     }
-    std::vector<detail::FitView> views(2);
+    // Reused by the thread's next frame: the coverage maps are image-sized, and allocating
+    // them afresh costs a page fault per 4 KiB every frame. Every field is set again below.
+    thread_local std::vector<detail::FitView> views(2);
     views[0].camera = &calibration->left;
     views[0].X_C_W = calibration->X_W_Cl.inverse();
     views[1].camera = &calibration->right;

@@ -27,11 +27,15 @@
 // the coarse start then may pick the twin; tracking keeps whichever branch its prior is on.
 //
 // Non-convex meshes: a silhouette edge can be a fold inside the outline or hidden behind
-// another part, so samples are kept only where the model, rasterized, does not cover the
-// point 1.5 px outside along n; that test runs every third outer iteration and on the last,
-// in between only edges within two rings of the last outer contour are sampled.
+// another part, so samples are kept only where the model does not cover the pixel 1.5 px
+// outside along n (that pixel's ray misses the mesh: a bounding-volume hierarchy built once
+// per estimator, detail/outline_coverage.h, not a rasterization of the whole mesh); that test
+// and the scan of every face run every third outer iteration, on the last and in the final
+// measure; in between only the edges within two rings of the last outer contour are tested
+// for the silhouette and sampled.
 // Cost: with a prior, coverage is computed only in the rectangle the search can reach from
-// the prior's outline (the coarse start segments the whole images).
+// the prior's projection (the box of the projected extreme vertices of the mesh, found once
+// per estimator along 512 directions; the coarse start segments the whole images).
 //
 // Result quality. residual_px is the RMS of the contour residuals at the end (inliers within
 // 3 huber_px, searched within min_search_range_px); confidence in [0, 1] is the fraction of

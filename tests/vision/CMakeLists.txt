@@ -8,3 +8,6 @@ graspd_test(vision_stereo_stream_test SOURCES stereo_stream_test.cpp DEPS graspd
             LABELS dataset)
 graspd_test(vision_pose_estimator_test SOURCES pose_estimator_test.cpp DEPS graspd_vision
             LABELS dataset)
+graspd_test(vision_outline_coverage_test SOURCES outline_coverage_test.cpp DEPS graspd_vision
+            LABELS dataset)
+graspd_test(vision_contour_test SOURCES contour_test.cpp DEPS graspd_vision LABELS dataset)
