@@ -1,4 +1,4 @@
-// Benchmarks of the grasp trials (server/sim): the lift protocol (about 2.3 s simulated:
+// Benchmarks of the grasp trials (server/sim): the lift protocol (2.2-2.6 s simulated:
 // approach, close to stall, lift 0.1 m, hold 1 s) on the 35 mm cylinder (0.3 kg, an exact
 // primitive) and on the YCB mustard bottle (0.603 kg, a 77-vertex hull of its scan), at 240 Hz
 // and 1 kHz with the default solver settings (sim_settings.h). Each iteration is one trial whose
