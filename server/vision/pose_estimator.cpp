@@ -71,6 +71,30 @@ bool IsRigid(const Eigen::Isometry3d& X) {
          std::abs(R.determinant() - 1.0) < kRotationTolerance * 100;
 }
 
+// RMS over the matches of how far the update from X_before to X_after moved each sample's
+// projection along its contour normal (px): the part of a step the images can see. A turn
+// about a weakly observed axis (the long axis of a near-symmetric bottle) may keep changing
+// the pose by 1e-3 rad per iteration while the contour moves by hundredths of a pixel.
+double ContourMotion(const std::vector<detail::FitView>& views,
+                     const std::vector<std::vector<detail::EdgeMatch>>& matches,
+                     const Eigen::Isometry3d& X_before, const Eigen::Isometry3d& X_after) {
+  double sum2 = 0.0;
+  int count = 0;
+  for (std::size_t c = 0; c < views.size(); ++c) {
+    const Eigen::Isometry3d X_C_before = views[c].X_C_W * X_before;
+    const Eigen::Isometry3d X_C_after = views[c].X_C_W * X_after;
+    for (const detail::EdgeMatch& m : matches[c]) {
+      const auto u0 = views[c].camera->Project(X_C_before * m.p_O);
+      const auto u1 = views[c].camera->Project(X_C_after * m.p_O);
+      if (!u0 || !u1) continue;
+      const double d = m.n.dot(*u1 - *u0);
+      sum2 += d * d;
+      ++count;
+    }
+  }
+  return count > 0 ? std::sqrt(sum2 / count) : 0.0;
+}
+
 }  // namespace
 
 std::string_view PoseStatusName(PoseStatus status) {
@@ -111,6 +135,7 @@ absl::Status ValidatePoseEstimatorOptions(const PoseEstimatorOptions& o) {
                                     {o.huber_px, "huber_px"},
                                     {o.convergence_m, "convergence_m"},
                                     {o.convergence_rad, "convergence_rad"},
+                                    {o.convergence_px, "convergence_px"},
                                     {o.max_ok_residual_px, "max_ok_residual_px"},
                                     {o.confidence_scale_px, "confidence_scale_px"}}) {
     if (absl::Status s = positive(value, name); !s.ok()) return s;
@@ -316,15 +341,18 @@ Fit StereoPoseEstimator::Impl::Refine(const Eigen::Isometry3d& X0,
     }
     if (total < kMinMatches) break;
     double step_m = 0.0, step_rad = 0.0;
+    const Eigen::Isometry3d X_before = X;
     X = detail::SolvePose(X, views, matches, symmetry, options.max_solver_iterations, step_m,
                           step_rad);
+    const double moved_px = ContourMotion(views, matches, X_before, X);
     const double rms = std::sqrt(sum2 / total);
     range = std::max(options.min_search_range_px,
                      std::min(0.5 * range, 3.0 * rms + options.min_search_range_px));
     const bool tested =
         contour_mesh.convex || iteration % kOuterTestPeriod == 0 || force_outer_test;
     force_outer_test = false;
-    if (step_m < options.convergence_m && step_rad < options.convergence_rad) {
+    if ((step_m < options.convergence_m && step_rad < options.convergence_rad) ||
+        moved_px < options.convergence_px) {
       if (!tested) {
         force_outer_test = true;
         continue;

@@ -17,7 +17,10 @@
 //     pose perturbed as X_W_O(delta) = X_W_O * exp(delta), delta = (omega_O, v_O) in O; for
 //     ObjectSymmetry::kAxialZ omega_z is held (unobservable), for kSpherical omega is held.
 //     Steps 1-3 repeat (contours and edges move with the pose) until the update is below
-//     convergence_m / convergence_rad, or max_outer_iterations.
+//     convergence_m / convergence_rad or moves the contour samples' projections (RMS along
+//     their normals) by less than convergence_px - a turn about a weakly observed axis, such
+//     as a near-symmetric bottle's long axis, can go on changing the pose by 1e-3 rad per
+//     iteration while the contour moves by hundredths of a pixel - or max_outer_iterations.
 // Coarse start (no prior): masks are thresholded at 1/2; the largest blob's centroid in each
 // image is triangulated to a position; orientation hypotheses (a spiral of axis directions
 // times turns about them, reduced by the symmetry) are scored by silhouette overlap (IoU) of
@@ -108,7 +111,8 @@ struct PoseEstimatorOptions {
   int max_outer_iterations = 8;
   int max_solver_iterations = 10;  // Ceres iterations per outer iteration
   double convergence_m = 2e-5;     // stop when the outer update moves less than this
-  double convergence_rad = 2e-5;   // and turns less than this
+  double convergence_rad = 2e-5;   // and turns less than this,
+  double convergence_px = 0.1;     // or moves the contour (RMS along its normals) less than this
   double max_ok_residual_px = 1.5;
   double min_edge_fraction = 0.5;  // of contour samples that must find an edge for kOk
   double confidence_scale_px = 1.0;
