@@ -138,21 +138,9 @@ ServoWorld::Impl::Impl(const ServoSetup& s)
   body_ = detail::BuildHandMultiBody(art, initial, s.X_WH);
   world_->addMultiBody(body_.get());
   for (int i = -1; i < kMovingLinkCount; ++i) {
-    auto collider = std::make_unique<btMultiBodyLinkCollider>(body_.get(), i);
-    collider->setCollisionShape(s.hand->shapes().shape(static_cast<HandLink>(i + 1)));
-    collider->setFriction(s.settings.hand_friction);
-    collider->setRestitution(0.0);
-    collider->setRollingFriction(0.0);
-    collider->setSpinningFriction(0.0);
-    collider->setUserIndex(i + 1);
-    collider->setActivationState(DISABLE_DEACTIVATION);
-    world_->addCollisionObject(collider.get(), kHandGroup, kObjectGroup);
-    if (i < 0) {
-      body_->setBaseCollider(collider.get());
-    } else {
-      body_->getLink(i).m_collider = collider.get();
-    }
-    colliders_.push_back(std::move(collider));
+    colliders_.push_back(detail::AttachHandCollider(
+        world_.get(), s.hand->shapes(), body_.get(), i, static_cast<HandLink>(i + 1),
+        s.settings.hand_friction, /*torsional_friction_m=*/0.0, kHandGroup, kObjectGroup));
   }
   body_->setBaseDynamicType(btCollisionObject::CF_KINEMATIC_OBJECT);
   SetPalm(s.X_WH, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());

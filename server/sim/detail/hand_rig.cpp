@@ -168,6 +168,26 @@ std::span<const HandLink> FingerChain(int finger) {
   return kF3;
 }
 
+std::unique_ptr<btMultiBodyLinkCollider> AttachHandCollider(
+    btMultiBodyDynamicsWorld* world, const HandShapes& shapes, btMultiBody* body, int index,
+    HandLink link, double friction, double torsional_friction_m, int group, int mask) {
+  auto collider = std::make_unique<btMultiBodyLinkCollider>(body, index);
+  collider->setCollisionShape(shapes.shape(link));
+  collider->setFriction(friction);
+  collider->setRestitution(0.0);
+  collider->setRollingFriction(0.0);
+  collider->setSpinningFriction(torsional_friction_m);
+  collider->setUserIndex(static_cast<int>(link));
+  collider->setActivationState(DISABLE_DEACTIVATION);
+  world->addCollisionObject(collider.get(), group, mask);
+  if (index < 0) {
+    body->setBaseCollider(collider.get());
+  } else {
+    body->getLink(index).m_collider = collider.get();
+  }
+  return collider;
+}
+
 template <typename T>
 T* HandRig::Add(std::unique_ptr<T> constraint, bool in_world) {
   T* raw = constraint.get();
@@ -209,21 +229,9 @@ HandRig::HandRig(const SimHand& hand, const HandDriveSettings& drive, const Solv
     }
     for (int i = with_palm ? -1 : 0; i < static_cast<int>(chain.size()); ++i) {
       const HandLink link = i < 0 ? HandLink::kPalm : chain[static_cast<std::size_t>(i)];
-      auto collider = std::make_unique<btMultiBodyLinkCollider>(body.get(), i);
-      collider->setCollisionShape(hand.shapes().shape(link));
-      collider->setFriction(friction);
-      collider->setRestitution(0.0);
-      collider->setRollingFriction(0.0);
-      collider->setSpinningFriction(torsional_friction_m);  // times the object's mu (trial.h)
-      collider->setUserIndex(static_cast<int>(link));
-      collider->setActivationState(DISABLE_DEACTIVATION);
-      world_->addCollisionObject(collider.get(), group, mask);
-      if (i < 0) {
-        body->setBaseCollider(collider.get());
-      } else {
-        body->getLink(i).m_collider = collider.get();
-      }
-      colliders_.push_back(std::move(collider));
+      // The torsional friction is times the object's mu (trial.h).
+      colliders_.push_back(AttachHandCollider(world_, hand.shapes(), body.get(), i, link, friction,
+                                              torsional_friction_m, group, mask));
     }
   }
   for (auto& body : bodies_)

@@ -106,6 +106,14 @@ std::unique_ptr<btMultiBody> BuildHandMultiBody(const HandArticulation& hand,
 // proximal, distal), its base the palm.
 std::span<const HandLink> FingerChain(int finger);
 
+// A collider for link `index` of `body` (-1: its base) with `link`'s shape from `shapes`, set
+// as that link's collider and added to `world` in (group, mask); its user index is the HandLink.
+// No restitution or rolling friction; spinning friction torsional_friction_m (Bullet multiplies
+// it by the other body's).
+std::unique_ptr<btMultiBodyLinkCollider> AttachHandCollider(
+    btMultiBodyDynamicsWorld* world, const HandShapes& shapes, btMultiBody* body, int index,
+    HandLink link, double friction, double torsional_friction_m, int group, int mask);
+
 // User index carried by every hand collider: the HandLink. The object carries kObjectIndex.
 inline constexpr int kObjectIndex = 100;
 
