@@ -1,5 +1,5 @@
-// graspd/server/sim/detail/hand_rig.h: the BH8 as a btMultiBody in one trial's world, with its
-// drives: motors, joint limits, the distal coupling and the TorqueSwitch.
+// graspd/server/sim/detail/hand_rig.h: the BH8 as three btMultiBodies (one per finger) in one
+// trial's world, with its drives: motors, joint limits, the distal coupling and the TorqueSwitch.
 //
 // Internal to server/sim (includes Bullet).
 //
@@ -180,9 +180,10 @@ class HandRig {
   HandDriveSettings drive_;
   double h_;  // physics step, s: torques become impulses per step
   btMultiBodyDynamicsWorld* world_;
-  std::array<std::unique_ptr<btMultiBody>, 3> bodies_;                    // F1, F2, F3
-  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders_;       // in the world
-  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> unlisted_bases_;  // F1's, F2's: not
+  std::array<std::unique_ptr<btMultiBody>, 3> bodies_;               // F1, F2, F3
+  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders_;  // in the world
+  // F1's and F2's base colliders, in no world (they only mark the bases kinematic).
+  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> unlisted_bases_;
   std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints_;
   std::vector<btMultiBodyConstraint*> in_world_;  // those of constraints_ in the world, in order
   std::array<Finger, 3> fingers_;
