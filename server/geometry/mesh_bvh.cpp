@@ -16,23 +16,29 @@ double BoxDistanceSquared(const Eigen::Vector3d& q, const Eigen::Vector3d& lo,
   return d.squaredNorm();
 }
 
+// The reciprocal of a ray direction for slab tests, a zero component taken as a tiny one of
+// the same sign: its slabs then span (-huge, huge) when the origin lies between the planes and
+// nothing when it does not, as in the limit, with no 0 * inf = NaN to test for per slab.
+Eigen::Vector3d SlabInverse(const Eigen::Vector3d& direction) {
+  Eigen::Vector3d inv;
+  for (int k = 0; k < 3; ++k) {
+    const double d = direction[k];
+    inv[k] = 1.0 / (std::abs(d) < 1e-300 ? std::copysign(1e-300, d) : d);
+  }
+  return inv;
+}
+
 // Slab test; returns the entry parameter or +inf when the box is missed within max_distance.
 double RayBoxEntry(const Eigen::Vector3d& origin, const Eigen::Vector3d& inv_direction,
                    const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double max_distance) {
   double t_near = 0.0, t_far = max_distance;
   for (int k = 0; k < 3; ++k) {
-    double t0 = (lo[k] - origin[k]) * inv_direction[k];
-    double t1 = (hi[k] - origin[k]) * inv_direction[k];
-    if (std::isnan(t0) || std::isnan(t1)) {  // 0 * inf: origin on the slab plane, parallel
-      if (origin[k] < lo[k] || origin[k] > hi[k]) return kInfinity;
-      continue;
-    }
-    if (t0 > t1) std::swap(t0, t1);
-    t_near = std::max(t_near, t0);
-    t_far = std::min(t_far, t1);
-    if (t_near > t_far) return kInfinity;
+    const double t0 = (lo[k] - origin[k]) * inv_direction[k];
+    const double t1 = (hi[k] - origin[k]) * inv_direction[k];
+    t_near = std::max(t_near, std::min(t0, t1));
+    t_far = std::min(t_far, std::max(t0, t1));
   }
-  return t_near;
+  return t_near <= t_far ? t_near : kInfinity;
 }
 
 }  // namespace
@@ -142,12 +148,10 @@ BvhClosest TriangleBvh::ClosestPoint(const Eigen::Vector3d& q) const {
   return best;
 }
 
-std::optional<BvhHit> TriangleBvh::CastRay(const Eigen::Vector3d& origin,
-                                           const Eigen::Vector3d& direction,
-                                           double max_distance) const {
-  const Eigen::Vector3d inv = direction.cwiseInverse();
-  std::optional<BvhHit> best;
-  double limit = max_distance;
+template <typename OnHit>
+void TriangleBvh::WalkRay(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                          double& limit, OnHit&& on_hit) const {
+  const Eigen::Vector3d inv = SlabInverse(direction);
   std::array<std::int32_t, 128> stack;
   int top = 0;
   stack[static_cast<std::size_t>(top++)] = 0;
@@ -160,11 +164,7 @@ std::optional<BvhHit> TriangleBvh::CastRay(const Eigen::Vector3d& origin,
         const std::size_t base = 3 * static_cast<std::size_t>(i);
         const auto hit = IntersectRayTriangle(origin, direction, limit, corners_[base],
                                               corners_[base + 1], corners_[base + 2]);
-        if (hit && (!best || hit->distance < best->distance)) {
-          best = BvhHit{hit->distance, order_[static_cast<std::size_t>(i)],
-                        Eigen::Vector3d(1.0 - hit->v - hit->w, hit->v, hit->w)};
-          limit = hit->distance;
-        }
+        if (hit && on_hit(i, *hit)) return;
       }
       continue;
     }
@@ -181,7 +181,33 @@ std::optional<BvhHit> TriangleBvh::CastRay(const Eigen::Vector3d& origin,
       stack[static_cast<std::size_t>(top++)] = right;
     }
   }
+}
+
+std::optional<BvhHit> TriangleBvh::CastRay(const Eigen::Vector3d& origin,
+                                           const Eigen::Vector3d& direction,
+                                           double max_distance) const {
+  std::optional<BvhHit> best;
+  double limit = max_distance;
+  WalkRay(origin, direction, limit, [&](std::int32_t i, const TriangleHit& hit) {
+    if (!best || hit.distance < best->distance) {
+      best = BvhHit{hit.distance, order_[static_cast<std::size_t>(i)],
+                    Eigen::Vector3d(1.0 - hit.v - hit.w, hit.v, hit.w)};
+      limit = hit.distance;  // only nearer hits from here on
+    }
+    return false;
+  });
   return best;
+}
+
+bool TriangleBvh::AnyHit(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                         double max_distance) const {
+  bool found = false;
+  double limit = max_distance;
+  WalkRay(origin, direction, limit, [&](std::int32_t, const TriangleHit&) {
+    found = true;
+    return true;  // the first hit answers the question
+  });
+  return found;
 }
 
 BvhClosest ClosestPointBruteForce(const TriangleMesh& mesh, const Eigen::Vector3d& q) {

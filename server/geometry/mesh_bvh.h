@@ -48,6 +48,10 @@ class TriangleBvh {
   // The nearest hit along origin + lambda direction, lambda in [0, max_distance].
   std::optional<BvhHit> CastRay(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
                                 double max_distance) const;
+  // Whether the ray meets any triangle within [0, max_distance]: CastRay's walk, stopped at
+  // the first hit (a visibility or coverage test needs no more).
+  bool AnyHit(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+              double max_distance) const;
 
   std::size_t triangle_count() const { return corners_.size() / 3; }
   std::size_t node_count() const { return nodes_.size(); }
@@ -63,6 +67,12 @@ class TriangleBvh {
     std::int32_t triangle;
   };
   std::int32_t Build(std::int32_t begin, std::int32_t end, std::vector<BuildEntry>& entries);
+  // Depth-first, nearer child first, over the boxes the ray enters within `limit`; calls
+  // on_hit(tree position, hit) for each triangle hit within `limit` (which on_hit may lower)
+  // and stops when it returns true.
+  template <typename OnHit>
+  void WalkRay(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double& limit,
+               OnHit&& on_hit) const;
 
   std::vector<Eigen::Vector3d> corners_;  // 3 per triangle, in tree order
   std::vector<std::int32_t> order_;       // tree position -> original triangle index

@@ -58,6 +58,7 @@ TEST(TriangleBvh, MatchesBruteForce) {
     const auto tree_hit = bvh.CastRay(q, d, 1.0);
     const auto brute_hit = CastRayBruteForce(mesh, q, d, 1.0);
     ASSERT_EQ(tree_hit.has_value(), brute_hit.has_value());
+    EXPECT_EQ(bvh.AnyHit(q, d, 1.0), brute_hit.has_value());
     if (tree_hit) {
       EXPECT_NEAR(tree_hit->distance, brute_hit->distance, 1e-12);
     }
@@ -73,6 +74,9 @@ TEST(TriangleBvh, AxisAlignedAndShortRays) {
   EXPECT_NEAR(hit->distance, 1.0, 1e-12);
   EXPECT_FALSE(bvh.CastRay({0.5, 0.5, -1.0}, Eigen::Vector3d::UnitZ(), 0.5));
   EXPECT_FALSE(bvh.CastRay({2.0, 0.5, -1.0}, Eigen::Vector3d::UnitZ(), 10.0));
+  EXPECT_TRUE(bvh.AnyHit({0.5, 0.5, -1.0}, Eigen::Vector3d::UnitZ(), 10.0));
+  EXPECT_FALSE(bvh.AnyHit({0.5, 0.5, -1.0}, Eigen::Vector3d::UnitZ(), 0.5));
+  EXPECT_FALSE(bvh.AnyHit({2.0, 0.5, -1.0}, Eigen::Vector3d::UnitZ(), 10.0));
   const auto inside = bvh.CastRay({0.5, 0.5, 0.5}, Eigen::Vector3d::UnitX(), 10.0);
   ASSERT_TRUE(inside);
   EXPECT_NEAR(inside->distance, 0.5, 1e-12);
