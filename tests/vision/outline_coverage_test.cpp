@@ -55,21 +55,16 @@ Agreement CompareNearOutline(const geometry::TriangleMesh& mesh, const OutlineCo
   return a;
 }
 
-// Pinhole rig: the rules are the same up to ties on triangle edges, whether the test skips
-// the triangles facing away (as the estimator's, on this closed mesh) or not.
+// Pinhole rig: the rules are the same up to ties on triangle edges.
 TEST(OutlineCoverageTest, MatchesRasterizedMeshOnMustardBottle) {
   const auto model = ts::MustardBottle();
   const ContourMesh contour_mesh(model->surface_mesh());
   const geometry::TriangleMesh& mesh = contour_mesh.mesh;
-  // The estimator's test skips triangles facing away, which needs a closed mesh.
-  ASSERT_TRUE(contour_mesh.closed);
-  const OutlineCoverage all_triangles(mesh, /*closed=*/false);
   const StereoCalibration rig = ts::TestRig();
   for (const Eigen::Isometry3d& X_W_O : ts::PoseSequence(3, 5)) {
     for (const auto& [camera, X_W_C, coverage] :
          {std::tuple{&rig.left, rig.X_W_Cl, &contour_mesh.outline},
-          std::tuple{&rig.right, rig.X_W_Cr(), &contour_mesh.outline},
-          std::tuple{&rig.left, rig.X_W_Cl, &all_triangles}}) {
+          std::tuple{&rig.right, rig.X_W_Cr(), &contour_mesh.outline}}) {
       const Agreement a = CompareNearOutline(mesh, *coverage, *camera, X_W_C.inverse() * X_W_O);
       ASSERT_GT(a.tested, 500);
       // Both answers occur often, so a rule that always says one of them fails.
@@ -85,7 +80,7 @@ TEST(OutlineCoverageTest, MatchesRasterizedMeshOnMustardBottle) {
 TEST(OutlineCoverageTest, NearlyMatchesRasterizedMeshThroughDistortion) {
   const auto model = ts::MustardBottle();
   const geometry::TriangleMesh& mesh = model->surface_mesh();
-  const OutlineCoverage coverage(mesh, /*closed=*/true);  // as the estimator builds it
+  const OutlineCoverage coverage(mesh);
   StereoCalibration rig = ts::TestRig();
   rig.left.distortion = {-0.05, 0.01, 0.0005, -0.0003, 0.0};
   for (const Eigen::Isometry3d& X_W_O : ts::PoseSequence(2, 6)) {
@@ -97,7 +92,7 @@ TEST(OutlineCoverageTest, NearlyMatchesRasterizedMeshThroughDistortion) {
 
 // A mesh without triangles covers nothing.
 TEST(OutlineCoverageTest, EmptyMeshCoversNothing) {
-  const OutlineCoverage coverage(geometry::TriangleMesh{}, /*closed=*/true);
+  const OutlineCoverage coverage(geometry::TriangleMesh{});
   EXPECT_FALSE(coverage.Covers({Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()}));
 }
 

@@ -73,9 +73,7 @@ ContourMesh::ContourMesh(geometry::TriangleMesh m) : mesh(std::move(m)) {
       vertex_neighbours[slot] = other;
     }
   }
-  closed = std::all_of(edge_faces.begin(), edge_faces.end(),
-                       [](const std::array<int, 2>& f) { return f[1] >= 0; });
-  outline = OutlineCoverage(mesh, closed);
+  outline = OutlineCoverage(mesh);
   // Convex iff every vertex lies behind every face plane (tolerance relative to the size).
   const double tolerance = 1e-6 * (hi - lo).norm();
   convex = true;

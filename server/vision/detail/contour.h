@@ -29,7 +29,7 @@
 namespace graspd::vision::detail {
 
 // A mesh prepared once: its edges with their faces, face planes, vertex-to-edge adjacency,
-// whether it is closed and convex, and the ray-cast tree of the outer-contour test.
+// whether it is convex, and the ray-cast tree of the outer-contour test.
 struct ContourMesh {
   geometry::TriangleMesh mesh;
   std::vector<std::array<int, 2>> edge_vertices;
@@ -48,7 +48,6 @@ struct ContourMesh {
   std::vector<int> vertex_edge_start;  // CSR: edges of vertex v are
   std::vector<int> vertex_edges;       // vertex_edges[start[v] .. start[v + 1])
   std::vector<int> vertex_neighbours;  // the other end of each of those edges
-  bool closed = false;                 // every edge has two faces
   bool convex = false;
   OutlineCoverage outline;
 

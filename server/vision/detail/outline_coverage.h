@@ -3,14 +3,11 @@
 //
 // The estimator asks this for a few hundred pixels near the projected contour, while the mesh
 // has tens of thousands of triangles. Rasterizing them all costs time in proportion to the
-// mesh; casting the pixel's ray against a bounding-volume hierarchy of the mesh (built once)
-// costs a few dozen box and triangle tests. The question is "any hit", not "which hit", so
-// the walk stops at the first triangle hit, and its boxes are single-precision (padded
-// outward, so a box never misses a ray its triangles meet) to halve the memory it reads;
-// the triangle tests are exact (geometry::IntersectRayTriangle), and on a closed mesh only
-// triangles facing the camera are tested. Most rays the estimator
-// casts graze the surface just outside the outline and meet nothing; they visit the boxes
-// along the silhouette.
+// mesh; casting the pixel's ray through the mesh's TriangleBvh (geometry/mesh_bvh.h, built
+// once) costs a few dozen box and triangle tests, and the question is "any hit", so the walk
+// stops at the first triangle hit (TriangleBvh::AnyHit). Most rays the estimator casts graze
+// the surface just outside the outline and meet nothing; they visit the boxes along the
+// silhouette.
 //
 // Coverage rule: the ray from the camera centre through the pixel centre (undistorted with
 // the camera's model) meets the mesh in front of the camera. Without distortion this is the
@@ -21,11 +18,10 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-#include <array>
-#include <memory>
-#include <vector>
+#include <optional>
 
 #include "server/geometry/mesh.h"
+#include "server/geometry/mesh_bvh.h"
 #include "server/vision/stereo_calibration.h"
 
 namespace graspd::vision::detail {
@@ -42,41 +38,13 @@ PixelRay RayThroughPixel(const CameraIntrinsics& camera, const Eigen::Isometry3d
 class OutlineCoverage {
  public:
   OutlineCoverage() = default;  // covers nothing
-  // `closed`: the mesh is closed and consistently oriented, so a ray from outside first meets
-  // a triangle facing it and the others need no test.
-  OutlineCoverage(const geometry::TriangleMesh& mesh, bool closed);
+  explicit OutlineCoverage(const geometry::TriangleMesh& mesh);
 
   // Whether the ray meets any triangle of the mesh (at a parameter >= 0).
   bool Covers(const PixelRay& ray) const;
 
  private:
-  // A reference to a subtree: >= 0 an inner node's index, < 0 the leaf -(ref + 1).
-  using Ref = int;
-  // An inner node holds both children's boxes, so a visit reads one cache line.
-  struct Node {
-    std::array<float, 6> box[2];  // per child: lo x y z, hi x y z
-    Ref child[2];
-  };
-  struct Leaf {
-    int first;  // into corners_ / 3 and planes_
-    int count;
-  };
-  struct Entry {
-    Eigen::Vector3d centroid;
-    int triangle;
-  };
-  // Builds the subtree of entries [begin, end); returns its reference and box.
-  Ref Build(const geometry::TriangleMesh& mesh, std::vector<Entry>& entries, int begin, int end,
-            std::array<float, 6>& box);
-  bool LeafHit(const Leaf& leaf, const PixelRay& ray) const;
-
-  std::array<float, 6> root_box_{};
-  Ref root_ = 0;
-  std::vector<Node> nodes_;
-  std::vector<Leaf> leaves_;
-  std::vector<Eigen::Vector3d> corners_;  // 3 per triangle, in tree order
-  std::vector<Eigen::Vector4d> planes_;   // per triangle in tree order: unit normal, offset
-  bool closed_ = false;
+  std::optional<geometry::TriangleBvh> bvh_;  // none for a mesh without triangles
 };
 
 }  // namespace graspd::vision::detail
