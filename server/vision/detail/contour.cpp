@@ -101,6 +101,24 @@ struct SilhouetteEdge {
   int index;
 };
 
+// A set of edge indices read back in ascending order (the order of a full extraction):
+// marking is one bit, reading off walks the words, cheaper than sorting many duplicates.
+class AscendingEdgeSet {
+ public:
+  void Reset(std::size_t edges) { words_.assign((edges + 63) / 64, 0); }
+  void Mark(std::size_t e) { words_[e / 64] |= std::uint64_t{1} << (e % 64); }
+  template <typename Fn>
+  void ForEach(Fn&& fn) const {
+    for (std::size_t w = 0; w < words_.size(); ++w) {
+      for (std::uint64_t bits = words_[w]; bits != 0; bits &= bits - 1)
+        fn(64 * w + static_cast<std::size_t>(std::countr_zero(bits)));
+    }
+  }
+
+ private:
+  std::vector<std::uint64_t> words_;
+};
+
 // Which face of edge e is toward the camera when e is a silhouette edge, else -1; `toward`
 // gives a face's side.
 template <typename TowardFn>
@@ -236,20 +254,15 @@ void AllSilhouetteEdges(const ContourMesh& cm, const std::vector<unsigned char>&
 // set as AllSilhouetteEdges.
 void UpdateSilhouetteEdges(const ContourMesh& cm, const std::vector<unsigned char>& before,
                            const std::vector<unsigned char>& toward, std::vector<int>& silhouette) {
-  // Candidates in a bit set read off in order: cheaper than sorting them.
-  thread_local std::vector<std::uint64_t> marked;
-  marked.assign((cm.edge_vertices.size() + 63) / 64, 0);
-  const auto mark = [](int e) {
-    marked[static_cast<std::size_t>(e) / 64] |= std::uint64_t{1}
-                                                << (static_cast<std::size_t>(e) % 64);
-  };
+  thread_local AscendingEdgeSet marked;
+  marked.Reset(cm.edge_vertices.size());
   for (int e : silhouette)
-    mark(e);
+    marked.Mark(static_cast<std::size_t>(e));
   const std::size_t faces = cm.plane_d.size();
   const auto mark_face = [&](std::size_t f) {
     if (before[f] != toward[f]) {
       for (int e : cm.face_edges[f])
-        mark(e);
+        marked.Mark(static_cast<std::size_t>(e));
     }
   };
   // Eight faces at a time: nearly all words are unchanged.
@@ -265,15 +278,12 @@ void UpdateSilhouetteEdges(const ContourMesh& cm, const std::vector<unsigned cha
   for (; f < faces; ++f)
     mark_face(f);
   silhouette.clear();
-  for (std::size_t w = 0; w < marked.size(); ++w) {
-    for (std::uint64_t bits = marked[w]; bits != 0; bits &= bits - 1) {
-      const auto e = 64 * w + static_cast<std::size_t>(std::countr_zero(bits));
-      if (toward[static_cast<std::size_t>(cm.edge_face0[e])] !=
-          toward[static_cast<std::size_t>(cm.edge_face1[e])]) {
-        silhouette.push_back(static_cast<int>(e));
-      }
+  marked.ForEach([&](std::size_t e) {
+    if (toward[static_cast<std::size_t>(cm.edge_face0[e])] !=
+        toward[static_cast<std::size_t>(cm.edge_face1[e])]) {
+      silhouette.push_back(static_cast<int>(e));
     }
-  }
+  });
 }
 
 void UpdateSilhouette(const ContourMesh& cm, const Eigen::Vector3f& c, SilhouetteTracker& state) {
@@ -349,22 +359,16 @@ void ContourNeighbourhood(const ContourMesh& cm, const std::vector<ContourSample
     }
     ring_begin = ring_end;
   }
-  // The edges with a flagged end, ascending (the order of a full extraction): set in a bit
-  // set, then read off word by word (cheaper than sorting the many duplicates).
-  thread_local std::vector<std::uint64_t> marked;
-  marked.assign((cm.edge_vertices.size() + 63) / 64, 0);
+  // The edges with a flagged end, ascending.
+  thread_local AscendingEdgeSet marked;
+  marked.Reset(cm.edge_vertices.size());
   for (int v : vertices) {
     const auto vi = static_cast<std::size_t>(v);
-    for (int j = cm.vertex_edge_start[vi]; j < cm.vertex_edge_start[vi + 1]; ++j) {
-      const auto e = static_cast<std::size_t>(cm.vertex_edges[static_cast<std::size_t>(j)]);
-      marked[e / 64] |= std::uint64_t{1} << (e % 64);
-    }
+    for (int j = cm.vertex_edge_start[vi]; j < cm.vertex_edge_start[vi + 1]; ++j)
+      marked.Mark(static_cast<std::size_t>(cm.vertex_edges[static_cast<std::size_t>(j)]));
   }
   edges.clear();
-  for (std::size_t w = 0; w < marked.size(); ++w) {
-    for (std::uint64_t bits = marked[w]; bits != 0; bits &= bits - 1)
-      edges.push_back(static_cast<int>(64 * w) + std::countr_zero(bits));
-  }
+  marked.ForEach([&](std::size_t e) { edges.push_back(static_cast<int>(e)); });
   for (int v : vertices)
     flagged[static_cast<std::size_t>(v)] = 0;  // ready for the next call
 }
