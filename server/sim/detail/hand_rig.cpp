@@ -147,13 +147,20 @@ std::unique_ptr<btMultiBody> BuildHandChainBody(const HandArticulation& hand,
   return body;
 }
 
+std::span<const HandLink> WholeHandChain() {
+  static constexpr std::array<HandLink, kMovingLinkCount> kAll = [] {
+    std::array<HandLink, kMovingLinkCount> all{};
+    for (int i = 1; i < kHandLinkCount; ++i)
+      all[static_cast<std::size_t>(i - 1)] = static_cast<HandLink>(i);
+    return all;
+  }();
+  return kAll;
+}
+
 std::unique_ptr<btMultiBody> BuildHandMultiBody(const HandArticulation& hand,
                                                 const hand::HandState& state,
                                                 const Eigen::Isometry3d& X_WH) {
-  std::array<HandLink, kMovingLinkCount> all{};
-  for (int i = 1; i < kHandLinkCount; ++i)
-    all[static_cast<std::size_t>(i - 1)] = static_cast<HandLink>(i);
-  return BuildHandChainBody(hand, all, state, X_WH);
+  return BuildHandChainBody(hand, WholeHandChain(), state, X_WH);
 }
 
 std::span<const HandLink> FingerChain(int finger) {
@@ -439,12 +446,9 @@ std::shared_ptr<const SimHand> SimHand::Create(const hand::BarrettHandModel& mod
 std::array<Eigen::Isometry3d, kHandLinkCount> BulletLinkPoses(const HandArticulation& hand,
                                                               const hand::HandState& state,
                                                               BulletHandLayout layout) {
-  std::array<HandLink, kMovingLinkCount> all{};
-  for (int i = 1; i < kHandLinkCount; ++i)
-    all[static_cast<std::size_t>(i - 1)] = static_cast<HandLink>(i);
   std::vector<std::span<const HandLink>> chains;
   if (layout == BulletHandLayout::kWholeHand) {
-    chains.push_back(all);
+    chains.push_back(detail::WholeHandChain());
   } else {
     for (int k = 0; k < 3; ++k)
       chains.push_back(detail::FingerChain(k));

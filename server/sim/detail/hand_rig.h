@@ -98,6 +98,8 @@ std::unique_ptr<btMultiBody> BuildHandChainBody(const HandArticulation& hand,
                                                 std::span<const HandLink> chain,
                                                 const hand::HandState& state,
                                                 const Eigen::Isometry3d& X_WH);
+// Every moving link in HandLink order: the whole-hand chain.
+std::span<const HandLink> WholeHandChain();
 // The whole hand as one multibody: link i is HandLink i + 1.
 std::unique_ptr<btMultiBody> BuildHandMultiBody(const HandArticulation& hand,
                                                 const hand::HandState& state,
