@@ -6,6 +6,8 @@
 //                    contours, edge search and the Ceres fits, both cameras
 //     :baseline      Segment() of the two full images: one pass over every pixel, the cost a
 //                    whole-image method (thresholds, a distance transform) starts from
+//   vision/track_mustard_exact_contours   the bottle tracked with the exact contour in every
+//                    iteration (contour_view_directions = 0) instead of the stored views
 //   vision/coarse_start_cylinder   one frame with no prior (the coarse start)
 //     :baseline      the same baseline
 // Frames are rendered once before timing; each iteration takes the next of 16. One core.
@@ -28,6 +30,7 @@ constexpr int kFrames = 16;
 struct Sequence {
   std::vector<StereoFrame> frames;
   std::vector<Eigen::Isometry3d> truth;
+  std::shared_ptr<const geometry::ObjectModel> model;
   std::unique_ptr<StereoPoseEstimator> estimator;
 };
 
@@ -35,6 +38,7 @@ Sequence MakeSequence(const std::shared_ptr<const geometry::ObjectModel>& model)
   const StereoCalibration rig = ts::TestRig();
   const SyntheticStereoRenderer renderer(rig, {.supersampling = 4, .noise_stddev = 1.0});
   Sequence s;
+  s.model = model;
   s.truth = ts::PoseSequence(kFrames, 7);
   for (int k = 0; k < kFrames; ++k) {
     const StereoImages images = renderer.Render({model, s.truth[static_cast<std::size_t>(k)], {}},
@@ -61,12 +65,14 @@ const Sequence& MustardSequence() {
   return s;
 }
 
-void Track(benchmark::State& state, const Sequence& s) {
+void Track(benchmark::State& state, const Sequence& s,
+           const StereoPoseEstimator* estimator = nullptr) {
+  if (estimator == nullptr) estimator = s.estimator.get();
   std::size_t k = 1;
   int failed = 0;
   for (auto _ : state) {
     // The prior is the previous frame's truth: what the last estimate is when tracking works.
-    const PoseEstimate estimate = s.estimator->Estimate(s.frames[k], s.truth[k - 1]);
+    const PoseEstimate estimate = estimator->Estimate(s.frames[k], s.truth[k - 1]);
     failed += !estimate.ok();
     benchmark::DoNotOptimize(estimate);
     k = k + 1 < s.frames.size() ? k + 1 : 1;
@@ -97,6 +103,15 @@ void TrackCylinder(benchmark::State& state) {
 void TrackMustard(benchmark::State& state) {
   Track(state, MustardSequence());
 }
+void TrackMustardExactContours(benchmark::State& state) {
+  const Sequence& s = MustardSequence();
+  static const std::unique_ptr<StereoPoseEstimator> exact = [&] {
+    PoseEstimatorOptions options;
+    options.contour_view_directions = 0;
+    return *StereoPoseEstimator::Create(ts::TestRig(), s.model, options);
+  }();
+  Track(state, s, exact.get());
+}
 void SegmentBaseline(benchmark::State& state) {
   SegmentBoth(state, CylinderSequence());
 }
@@ -117,6 +132,12 @@ BENCHMARK(TrackCylinder)->Name("vision/track_cylinder")->Unit(benchmark::kMillis
 BENCHMARK(SegmentBaseline)->Name("vision/track_cylinder:baseline")->Unit(benchmark::kMillisecond);
 BENCHMARK(TrackMustard)->Name("vision/track_mustard")->Unit(benchmark::kMillisecond);
 BENCHMARK(SegmentBaseline)->Name("vision/track_mustard:baseline")->Unit(benchmark::kMillisecond);
+BENCHMARK(TrackMustardExactContours)
+    ->Name("vision/track_mustard_exact_contours")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(SegmentBaseline)
+    ->Name("vision/track_mustard_exact_contours:baseline")
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(CoarseStartCylinder)->Name("vision/coarse_start_cylinder")->Unit(benchmark::kMillisecond);
 BENCHMARK(SegmentBaseline)
     ->Name("vision/coarse_start_cylinder:baseline")

@@ -17,6 +17,7 @@ graspd_library(graspd_vision
     synthetic_renderer.cpp
     detail/contour.cpp
     detail/contour_fit.cpp
+    detail/contour_views.cpp
     detail/outline_coverage.cpp
     detail/yaml_fields.cpp
     detail/rasterizer.cpp

@@ -11,6 +11,7 @@
 #include "server/geometry/mesh_simplify.h"
 #include "server/vision/detail/contour.h"
 #include "server/vision/detail/contour_fit.h"
+#include "server/vision/detail/contour_views.h"
 #include "server/vision/detail/coverage.h"
 #include "server/vision/detail/rasterizer.h"
 
@@ -23,6 +24,7 @@ constexpr int kMinMatches = 12;             // both cameras, for a 6-DoF fit
 constexpr double kInlierHubers = 3.0;       // residuals within this many huber_px are inliers
 constexpr double kGoldenAngle = 2.399963229728653;  // pi (3 - sqrt 5), for the axis spiral
 constexpr int kExtremeDirections = 512;             // for the ROI's extreme vertices
+constexpr int kMaxContourViewDirections = 20000;    // 1.5 degrees apart
 
 // Result of one refinement.
 struct Fit {
@@ -152,6 +154,7 @@ absl::Status ValidatePoseEstimatorOptions(const PoseEstimatorOptions& o) {
   for (const auto& [value, minimum, name] :
        {std::tuple{o.max_mesh_triangles, 4, "max_mesh_triangles"},
         {o.max_contour_points, 8, "max_contour_points"},
+        {o.contour_view_directions, 0, "contour_view_directions"},
         {o.max_outer_iterations, 1, "max_outer_iterations"},
         {o.max_solver_iterations, 1, "max_solver_iterations"},
         {o.coarse_axis_directions, 1, "coarse_axis_directions"},
@@ -160,6 +163,11 @@ absl::Status ValidatePoseEstimatorOptions(const PoseEstimatorOptions& o) {
         {o.coarse_downsample, 1, "coarse_downsample"},
         {o.min_object_pixels, 1, "min_object_pixels"}}) {
     if (absl::Status s = at_least(value, minimum, name); !s.ok()) return s;
+  }
+  if (o.contour_view_directions > kMaxContourViewDirections) {
+    return absl::InvalidArgumentError(
+        Cat("pose estimator option contour_view_directions = ", o.contour_view_directions,
+            ": must be at most ", kMaxContourViewDirections));
   }
   return absl::OkStatus();
 }
@@ -174,6 +182,7 @@ struct StereoPoseEstimator::Impl {
   geometry::TriangleMesh coarse_mesh;                  // for the overlap scores of the coarse start
   Eigen::Vector3d centre_O = Eigen::Vector3d::Zero();  // bounding-box centre
   double radius_m = 0.0;                               // bounding sphere about centre_O
+  std::unique_ptr<detail::ContourViews> contour_views;  // null: exact contours throughout
 
   Impl(const StereoCalibration& c, std::shared_ptr<const geometry::ObjectModel> m,
        const PoseEstimatorOptions& o, geometry::TriangleMesh tracking_mesh)
@@ -186,6 +195,10 @@ struct StereoPoseEstimator::Impl {
       radius_m = std::max(radius_m, (v - centre_O).norm());
     }
     extreme_vertices_O = ExtremeVertices(contour_mesh.mesh.vertices, kExtremeDirections);
+    if (o.contour_view_directions > 0) {
+      contour_views = std::make_unique<detail::ContourViews>(
+          contour_mesh, centre_O, radius_m, o.contour_view_directions, o.max_contour_points);
+    }
   }
 
   // The frame's checks; on success fills the views' cameras and X_C_W.
@@ -268,10 +281,14 @@ void StereoPoseEstimator::Impl::Measure(const Eigen::Isometry3d& X,
   const double inlier_px = kInlierHubers * options.huber_px;
   for (std::size_t c = 0; c < views.size(); ++c) {
     const detail::FitView& view = views[c];
-    detail::ExtractContour(contour_mesh, *view.camera, view.X_C_W * X, options.contour_spacing_px,
-                           options.max_contour_points, contour, nullptr, &trackers[c]);
-    if (!contour_mesh.convex)
-      detail::KeepOuterContour(contour_mesh, *view.camera, view.X_C_W * X, contour);
+    if (contour_views != nullptr) {
+      contour_views->Sample(*view.camera, view.X_C_W * X, options.contour_spacing_px, contour);
+    } else {
+      detail::ExtractContour(contour_mesh, *view.camera, view.X_C_W * X, options.contour_spacing_px,
+                             options.max_contour_points, contour, nullptr, &trackers[c]);
+      if (!contour_mesh.convex)
+        detail::KeepOuterContour(contour_mesh, *view.camera, view.X_C_W * X, contour);
+    }
     samples += static_cast<int>(contour.size());
     for (const detail::ContourSample& s : contour) {
       if (!view.camera->Contains(s.u)) continue;
@@ -299,10 +316,12 @@ Fit StereoPoseEstimator::Impl::Refine(const Eigen::Isometry3d& X0,
   double range = first_range_px;
   std::vector<detail::ContourSample> contour;
   std::vector<std::vector<detail::EdgeMatch>> matches(views.size());
-  // Non-convex meshes: the outer-boundary test and the full face scan run every
-  // kOuterTestPeriod iterations; in between only edges near the last outer contour are tested.
+  // Exact contours (no view model) of non-convex meshes: the outer-boundary test and the full
+  // face scan run every kOuterTestPeriod iterations; in between only edges near the last
+  // outer contour are tested.
   constexpr int kOuterTestPeriod = 3;
   constexpr int kNeighbourRings = 2;
+  const bool exact_outer_tests = contour_views == nullptr && !contour_mesh.convex;
   std::vector<std::vector<int>> near_outer(views.size());  // edges, per view
   std::vector<detail::SilhouetteTracker> trackers(views.size());
   bool force_outer_test = false;  // convergence counts only after a full outer test
@@ -310,16 +329,19 @@ Fit StereoPoseEstimator::Impl::Refine(const Eigen::Isometry3d& X0,
   for (; iteration < max_outer; ++iteration) {
     int total = 0;
     double sum2 = 0.0;
+    const bool test_outer = exact_outer_tests && (iteration % kOuterTestPeriod == 0 ||
+                                                  force_outer_test || iteration + 1 == max_outer);
     for (std::size_t c = 0; c < views.size(); ++c) {
       const detail::FitView& view = views[c];
       matches[c].clear();
-      const bool test_outer =
-          !contour_mesh.convex &&
-          (iteration % kOuterTestPeriod == 0 || force_outer_test || iteration + 1 == max_outer);
-      detail::ExtractContour(contour_mesh, *view.camera, view.X_C_W * X, options.contour_spacing_px,
-                             options.max_contour_points, contour,
-                             contour_mesh.convex || test_outer ? nullptr : &near_outer[c],
-                             &trackers[c]);
+      if (contour_views != nullptr) {
+        contour_views->Sample(*view.camera, view.X_C_W * X, options.contour_spacing_px, contour);
+      } else {
+        detail::ExtractContour(contour_mesh, *view.camera, view.X_C_W * X,
+                               options.contour_spacing_px, options.max_contour_points, contour,
+                               exact_outer_tests && !test_outer ? &near_outer[c] : nullptr,
+                               &trackers[c]);
+      }
       if (test_outer) {
         detail::KeepOuterContour(contour_mesh, *view.camera, view.X_C_W * X, contour);
         // Only an iteration without the test reads the neighbourhood (a forced test merely
@@ -348,8 +370,7 @@ Fit StereoPoseEstimator::Impl::Refine(const Eigen::Isometry3d& X0,
     const double rms = std::sqrt(sum2 / total);
     range = std::max(options.min_search_range_px,
                      std::min(0.5 * range, 3.0 * rms + options.min_search_range_px));
-    const bool tested =
-        contour_mesh.convex || iteration % kOuterTestPeriod == 0 || force_outer_test;
+    const bool tested = !exact_outer_tests || iteration % kOuterTestPeriod == 0 || force_outer_test;
     force_outer_test = false;
     if ((step_m < options.convergence_m && step_rad < options.convergence_rad) ||
         moved_px < options.convergence_px) {

@@ -35,10 +35,12 @@ float CoverageMap::Sample(double u, double v) const {
   }
   const float a = static_cast<float>(u - fu);
   const float b = static_cast<float>(v - fv);
-  const float* row = values.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(width);
-  const float* next = row + width;
-  return (1.0f - b) * ((1.0f - a) * row[x] + a * row[x + 1]) +
-         b * ((1.0f - a) * next[x] + a * next[x + 1]);
+  const int i = x - rect.x0;
+  const float* row =
+      values.data() + static_cast<std::size_t>(y - rect.y0) * static_cast<std::size_t>(rect.width);
+  const float* next = row + rect.width;
+  return (1.0f - b) * ((1.0f - a) * row[i] + a * row[i + 1]) +
+         b * ((1.0f - a) * next[i] + a * next[i + 1]);
 }
 
 void ComputeCoverage(const Image& image, const SegmentationOptions& options, const PixelRect& rect,
@@ -46,9 +48,9 @@ void ComputeCoverage(const Image& image, const SegmentationOptions& options, con
   out.width = image.width;
   out.height = image.height;
   out.rect = ClipRect(rect, image.width, image.height);
-  out.values.assign(static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height),
-                    0.0f);
   const PixelRect& r = out.rect;
+  // Every stored value is written below: resize, not assign (no clearing pass).
+  out.values.resize(static_cast<std::size_t>(r.width) * static_cast<std::size_t>(r.height));
   if (options.mode == SegmentationMode::kMask || image.channels == 1) {
     // A grey image in colour mode is scored on the grey levels of the two colours.
     const bool mask = options.mode == SegmentationMode::kMask;
@@ -60,10 +62,10 @@ void ComputeCoverage(const Image& image, const SegmentationOptions& options, con
     const float scale = 1.0f / (o - b);
     for (int y = r.y0; y < r.y0 + r.height; ++y) {
       const std::uint8_t* in = image.data.data() + image.index(0, y);
-      float* dst =
-          out.values.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width);
+      float* dst = out.values.data() +
+                   static_cast<std::size_t>(y - r.y0) * static_cast<std::size_t>(r.width);
       for (int x = r.x0; x < r.x0 + r.width; ++x) {
-        dst[x] = std::clamp((static_cast<float>(in[x]) - b) * scale, 0.0f, 1.0f);
+        dst[x - r.x0] = std::clamp((static_cast<float>(in[x]) - b) * scale, 0.0f, 1.0f);
       }
     }
     return;
@@ -76,7 +78,7 @@ void ComputeCoverage(const Image& image, const SegmentationOptions& options, con
   for (int y = r.y0; y < r.y0 + r.height; ++y) {
     const std::uint8_t* in = image.data.data() + image.index(0, y);
     float* dst =
-        out.values.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width);
+        out.values.data() + static_cast<std::size_t>(y - r.y0) * static_cast<std::size_t>(r.width);
     for (int x = r.x0; x < r.x0 + r.width; ++x) {
       const std::uint8_t* p = in + 3 * x;
       const float q0 = static_cast<float>(p[0]) - b[0];
@@ -87,7 +89,7 @@ void ComputeCoverage(const Image& image, const SegmentationOptions& options, con
       const float e1 = q1 - t * d[1];
       const float e2 = q2 - t * d[2];
       // Off the background-object segment: something else (the hand), not the object.
-      dst[x] = e0 * e0 + e1 * e1 + e2 * e2 > max_off2 ? 0.0f : t;
+      dst[x - r.x0] = e0 * e0 + e1 * e1 + e2 * e2 > max_off2 ? 0.0f : t;
     }
   }
 }
@@ -129,8 +131,10 @@ absl::StatusOr<Image> Segment(const Image& image, const SegmentationOptions& opt
   detail::CoverageMap coverage;
   detail::ComputeCoverage(image, options, {0, 0, image.width, image.height}, coverage);
   Image mask = MakeImage(image.width, image.height, 1);
-  for (std::size_t i = 0; i < mask.data.size(); ++i) {
-    mask.data[i] = static_cast<std::uint8_t>(coverage.values[i] * 255.0f + 0.5f);  // in [0, 255]
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {  // in [0, 255]
+      mask.data[mask.index(x, y)] = static_cast<std::uint8_t>(coverage.at(x, y) * 255.0f + 0.5f);
+    }
   }
   return mask;
 }

@@ -11,3 +11,5 @@ graspd_test(vision_pose_estimator_test SOURCES pose_estimator_test.cpp DEPS gras
 graspd_test(vision_outline_coverage_test SOURCES outline_coverage_test.cpp DEPS graspd_vision
             LABELS dataset)
 graspd_test(vision_contour_test SOURCES contour_test.cpp DEPS graspd_vision LABELS dataset)
+graspd_test(vision_contour_views_test SOURCES contour_views_test.cpp DEPS graspd_vision
+            LABELS dataset)

@@ -302,8 +302,9 @@ void UpdateSilhouette(const ContourMesh& cm, const Eigen::Vector3f& c, Silhouett
 void ExtractContour(const ContourMesh& cm, const CameraIntrinsics& camera,
                     const Eigen::Isometry3d& X_C_O, double spacing_px, int max_points,
                     std::vector<ContourSample>& out, const std::vector<int>* candidate_edges,
-                    SilhouetteTracker* tracker) {
+                    SilhouetteTracker* tracker, double* spacing_used_px) {
   out.clear();
+  if (spacing_used_px != nullptr) *spacing_used_px = 0.0;
   const Eigen::Vector3f c = cm.PlaneFrame(X_C_O.inverse().translation());
   thread_local std::vector<SilhouetteEdge> edges;
   edges.clear();
@@ -330,6 +331,7 @@ void ExtractContour(const ContourMesh& cm, const CameraIntrinsics& camera,
   }
   if (edges.empty()) return;
   const double spacing = std::max(spacing_px, total_px / std::max(1, max_points));
+  if (spacing_used_px != nullptr) *spacing_used_px = spacing;
   SampleEdges(edges, camera, X_C_O, spacing, out);
 }
 

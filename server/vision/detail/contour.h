@@ -82,12 +82,12 @@ struct SilhouetteTracker {
 // `candidate_edges` (ascending edge indices) only those edges are tested and sampled, in the
 // same order and with the same spacing as a full extraction restricted to them. Without
 // them, a `tracker` (one per camera, for one mesh) carries the full scan's state from call to
-// call.
+// call. `spacing_used_px`, if given, receives the spacing the samples got (0 if none).
 void ExtractContour(const ContourMesh& mesh, const CameraIntrinsics& camera,
                     const Eigen::Isometry3d& X_C_O, double spacing_px, int max_points,
                     std::vector<ContourSample>& out,
                     const std::vector<int>* candidate_edges = nullptr,
-                    SilhouetteTracker* tracker = nullptr);
+                    SilhouetteTracker* tracker = nullptr, double* spacing_used_px = nullptr);
 
 // The edges with an end within `rings` edges of the samples' edges, ascending: the region
 // where the outer contour can be while the pose moves a little, so later iterations may test

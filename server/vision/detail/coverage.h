@@ -19,17 +19,21 @@ struct PixelRect {
 };
 PixelRect ClipRect(const PixelRect& rect, int image_width, int image_height);
 
-// Coverage in [0, 1] over a full-image-sized grid, computed inside `rect` only (0 elsewhere).
-// The image and options are valid (callers checked); kMask reads grey / 255.
+// Coverage in [0, 1] of an image's pixels, computed inside `rect` only (0 elsewhere) and stored
+// for that rectangle alone: a tracked frame fills a few hundred pixels square, not a whole
+// image's worth of memory. The image and options are valid (callers checked); kMask reads
+// grey / 255.
 struct CoverageMap {
-  int width = 0;
+  int width = 0;  // of the image
   int height = 0;
   PixelRect rect;
-  std::vector<float> values;  // width * height, row-major
+  std::vector<float> values;  // rect.width * rect.height, row-major from (rect.x0, rect.y0)
 
   float at(int x, int y) const {
-    return values[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
-                  static_cast<std::size_t>(x)];
+    if (x < rect.x0 || y < rect.y0 || x >= rect.x0 + rect.width || y >= rect.y0 + rect.height)
+      return 0.0f;
+    return values[static_cast<std::size_t>(y - rect.y0) * static_cast<std::size_t>(rect.width) +
+                  static_cast<std::size_t>(x - rect.x0)];
   }
   // Bilinear between pixel centres; -1 (unknown) unless all four pixels lie inside `rect`
   // (outside it nothing was computed, so a search must not read an edge there).

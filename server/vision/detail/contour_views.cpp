@@ -1,0 +1,140 @@
+// graspd/server/vision/detail/contour_views.cpp
+#include "server/vision/detail/contour_views.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace graspd::vision::detail {
+namespace {
+
+constexpr double kGoldenAngle = 2.399963229728653;  // pi (3 - sqrt 5)
+constexpr double kViewFocal_px = 1000.0;
+constexpr double kMinViewDistance_m = 0.6;
+constexpr double kViewDistanceRadii = 4.0;
+// Extract this many times the kept points: the outer test drops the folds and hidden edges of
+// a non-convex mesh, and thinning what is left spreads the kept points evenly.
+constexpr int kOversampling = 4;
+// Offset along the stored normal whose projection gives a camera's image normal (m): small
+// against any camera distance, large against rounding.
+constexpr double kNormalProbe_m = 1e-4;
+
+}  // namespace
+
+ContourViews::ContourViews(const ContourMesh& mesh, const Eigen::Vector3d& centre_O,
+                           double radius_m, int directions, int points_per_view)
+    : mesh_(mesh),
+      centre_O_(centre_O),
+      radius_m_(radius_m),
+      distance_m_(std::max(kMinViewDistance_m, kViewDistanceRadii * radius_m)),
+      points_per_view_(std::max(1, points_per_view)),
+      built_(std::make_unique<std::once_flag[]>(static_cast<std::size_t>(std::max(1, directions)))),
+      views_(static_cast<std::size_t>(std::max(1, directions))) {
+  // A Fibonacci spiral: nearly even spacing, no poles.
+  const int n = std::max(1, directions);
+  for (int k = 0; k < n; ++k) {
+    const double z = 1.0 - (2.0 * k + 1.0) / n;
+    const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
+    directions_.emplace_back(r * std::cos(kGoldenAngle * k), r * std::sin(kGoldenAngle * k), z);
+  }
+}
+
+ContourViews::~ContourViews() = default;
+
+int ContourViews::NearestDirection(const Eigen::Vector3d& d_O) const {
+  int best = 0;
+  double best_dot = -2.0;
+  for (std::size_t k = 0; k < directions_.size(); ++k) {
+    const double dot = directions_[k].dot(d_O);
+    if (dot > best_dot) {
+      best_dot = dot;
+      best = static_cast<int>(k);
+    }
+  }
+  return best;
+}
+
+CameraIntrinsics ContourViews::ViewCamera() const {
+  // The principal point puts the whole bounding sphere's image at positive pixels.
+  const double half_px =
+      kViewFocal_px * radius_m_ /
+          std::sqrt(std::max(1e-12, distance_m_ * distance_m_ - radius_m_ * radius_m_)) +
+      16.0;
+  CameraIntrinsics camera;
+  camera.K << kViewFocal_px, 0.0, half_px, 0.0, kViewFocal_px, half_px, 0.0, 0.0, 1.0;
+  camera.width = camera.height = static_cast<int>(std::ceil(2.0 * half_px));
+  return camera;
+}
+
+Eigen::Isometry3d ContourViews::ViewPose(int view) const {
+  const Eigen::Vector3d& d = directions_[static_cast<std::size_t>(view)];
+  const Eigen::Vector3d z = -d;  // the optical axis looks at the centre
+  const Eigen::Vector3d helper =
+      std::abs(z.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d x = helper.cross(z).normalized();
+  const Eigen::Vector3d y = z.cross(x);
+  Eigen::Isometry3d X_O_C = Eigen::Isometry3d::Identity();
+  X_O_C.linear().col(0) = x;
+  X_O_C.linear().col(1) = y;
+  X_O_C.linear().col(2) = z;
+  X_O_C.translation() = centre_O_ + distance_m_ * d;
+  return X_O_C.inverse();
+}
+
+void ContourViews::Build(int view, View& out) const {
+  const CameraIntrinsics camera = ViewCamera();
+  const Eigen::Isometry3d X_C_O = ViewPose(view);
+  std::vector<ContourSample> samples;
+  SilhouetteTracker tracker;  // a fresh full scan
+  double spacing_px = 0.0;
+  ExtractContour(mesh_, camera, X_C_O, /*spacing_px=*/1.0, kOversampling * points_per_view_,
+                 samples, nullptr, &tracker, &spacing_px);
+  if (!mesh_.convex) KeepOuterContour(mesh_, camera, X_C_O, samples);
+  const std::size_t count = samples.size();
+  const std::size_t kept = std::min(count, static_cast<std::size_t>(points_per_view_));
+  const Eigen::Matrix3d R_O_C = X_C_O.linear().transpose();
+  // Thinning by count / kept widens the extraction's even spacing by that factor.
+  if (kept > 0) {
+    out.spacing_m = spacing_px * (static_cast<double>(count) / static_cast<double>(kept)) *
+                    distance_m_ / kViewFocal_px;
+  }
+  for (std::size_t k = 0; k < kept; ++k) {
+    const ContourSample& s = samples[k * count / kept];
+    out.p_O.push_back(s.p_O.cast<float>());
+    out.normal_O.push_back((R_O_C * Eigen::Vector3d(s.n.x(), s.n.y(), 0.0)).cast<float>());
+    out.edge.push_back(s.edge);
+  }
+}
+
+const ContourViews::View& ContourViews::Get(int view) const {
+  const auto i = static_cast<std::size_t>(view);
+  std::call_once(built_[i], [&] { Build(view, views_[i]); });
+  return views_[i];
+}
+
+void ContourViews::Sample(const CameraIntrinsics& camera, const Eigen::Isometry3d& X_C_O,
+                          double spacing_px, std::vector<ContourSample>& out) const {
+  out.clear();
+  const Eigen::Vector3d c_O = X_C_O.inverse().translation();
+  const Eigen::Vector3d to_camera = c_O - centre_O_;
+  const double norm = to_camera.norm();
+  if (!(norm > 0.0)) return;
+  const View& view = Get(NearestDirection(to_camera / norm));
+  const double depth_m = (X_C_O * centre_O_).z();
+  const double here_px =
+      depth_m > 0.0 ? view.spacing_m * std::max(camera.fx(), camera.fy()) / depth_m : 0.0;
+  const std::size_t stride =
+      here_px > 0.0 ? static_cast<std::size_t>(std::max(1.0, std::round(spacing_px / here_px))) : 1;
+  for (std::size_t k = 0; k < view.p_O.size(); k += stride) {
+    const Eigen::Vector3d p_O = view.p_O[k].cast<double>();
+    const auto u = camera.Project(X_C_O * p_O);
+    const auto probe =
+        camera.Project(X_C_O * (p_O + kNormalProbe_m * view.normal_O[k].cast<double>()));
+    if (!u || !probe) continue;
+    const Eigen::Vector2d d = *probe - *u;
+    const double length = d.norm();
+    if (!(length > 0.0)) continue;  // the normal points along the ray: no image direction
+    out.push_back({view.edge[k], p_O, *u, d / length});
+  }
+}
+
+}  // namespace graspd::vision::detail
