@@ -35,7 +35,7 @@
 // direction picks the nearest. A point on the outline seen from a few degrees away lies off
 // the true outline only to second order in the angle, so the fit loses no accuracy that the
 // tests can see, and an iteration costs a few hundred projections instead of a scan of every
-// face (the 65k-face YCB bottle: 3.3 ms per stereo frame instead of 12, same run).
+// face (the 65k-face YCB bottle: 3.3 ms per stereo frame instead of 8.9, vision_bench).
 // With contour_view_directions = 0 the exact contour is extracted in every iteration:
 // non-convex meshes' silhouette edges can be folds inside the outline or hidden behind
 // another part, so samples are kept only where the model does not cover the pixel 1.5 px
