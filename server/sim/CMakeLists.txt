@@ -18,6 +18,7 @@ graspd_library(graspd_sim
     sim_settings.cpp
     trial.cpp
     trial_protocol.cpp
+    detail/box_cylinder_collision.cpp
     detail/hand_rig.cpp
     detail/object_shape.cpp
     detail/phase_motion.cpp
