@@ -19,7 +19,9 @@ graspd_library(graspd_sim
     trial.cpp
     trial_protocol.cpp
     detail/box_cylinder_collision.cpp
+    detail/cylinder_cylinder_collision.cpp
     detail/hand_rig.cpp
+    detail/narrow_phase_manifold.cpp
     detail/object_shape.cpp
     detail/phase_motion.cpp
     detail/trial_world.cpp

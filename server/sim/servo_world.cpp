@@ -10,6 +10,7 @@
 #include "server/common/strings.h"
 #include "server/sim/detail/bullet.h"
 #include "server/sim/detail/hand_rig.h"
+#include "server/sim/detail/narrow_phases.h"
 #include "server/sim/detail/object_shape.h"
 
 namespace graspd::sim {
@@ -77,6 +78,7 @@ class ServoWorld::Impl {
   std::string unstable_reason_;
 
   std::unique_ptr<btDefaultCollisionConfiguration> configuration_;
+  detail::NarrowPhases narrow_phases_;  // the trials' contacts; before the dispatcher
   std::unique_ptr<btCollisionDispatcher> dispatcher_;
   std::unique_ptr<btDbvtBroadphase> broadphase_;
   std::unique_ptr<btMultiBodyConstraintSolver> solver_;
@@ -113,6 +115,7 @@ ServoWorld::Impl::Impl(const ServoSetup& s)
   pools.m_defaultMaxCollisionAlgorithmPoolSize = 64;
   configuration_ = std::make_unique<btDefaultCollisionConfiguration>(pools);
   dispatcher_ = std::make_unique<btCollisionDispatcher>(configuration_.get());
+  narrow_phases_.RegisterOn(dispatcher_.get());
   broadphase_ = std::make_unique<btDbvtBroadphase>();
   solver_ = std::make_unique<btMultiBodyConstraintSolver>();
   world_ = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher_.get(), broadphase_.get(),

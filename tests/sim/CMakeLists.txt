@@ -1,10 +1,12 @@
 # Tests of server/sim. The campaign and Table 1 tests read the YCB meshes of ../shared/datasets
 # and the style plugins of the build; the campaign over every style is labelled `long` (a few
 # minutes on two cores) so that a quick run can leave it out: ctest -LE long.
-# The narrow-phase test reads Bullet directly (server/sim/detail), as graspd_sim does privately.
+# The narrow-phase tests read Bullet directly (server/sim/detail), as graspd_sim does privately.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 graspd_test(sim_box_cylinder_collision_test SOURCES box_cylinder_collision_test.cpp
+            DEPS graspd_sim PkgConfig::BULLET)
+graspd_test(sim_cylinder_cylinder_collision_test SOURCES cylinder_cylinder_collision_test.cpp
             DEPS graspd_sim PkgConfig::BULLET)
 graspd_test(sim_articulation_test SOURCES hand_articulation_test.cpp DEPS graspd_sim)
 graspd_test(sim_object_test SOURCES sim_object_test.cpp DEPS graspd_sim LABELS dataset)

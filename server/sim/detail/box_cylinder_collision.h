@@ -11,7 +11,8 @@
 // physically meaningful tolerance. Overlapping cores (penetration beyond the margins) and
 // anything degenerate go to Bullet's own GJK + EPA, so nothing is less robust than before.
 // A line contact (a box face or edge along the cylinder's side) is given as its two ends, which
-// replace the manifold's points each step (see CreateFunc).
+// replace the manifold's points each step (see CreateFunc). The GJK (convex_gjk.h) and the
+// manifold handling (narrow_phase_manifold.h) are shared with cylinder_cylinder_collision.h.
 //
 // Internal to server/sim (includes Bullet).
 #pragma once
@@ -19,6 +20,7 @@
 #include <array>
 
 #include "server/sim/detail/bullet.h"
+#include "server/sim/detail/narrow_phase_manifold.h"
 
 namespace graspd::sim::detail {
 
@@ -45,17 +47,10 @@ BoxCylinderClosest BoxCylinderDistance(const btBoxShape& box, const btTransform&
                                        const btCylinderShape& cylinder, const btTransform& X_WCyl,
                                        double max_distance, btVector3* axis_Box);
 
-// A contact of a patch: the normal (from the box towards the cylinder), the point on the box's
-// surface, the distance along the normal.
-struct BoxCylinderPatchPoint {
-  btVector3 normal_W;
-  btVector3 on_box_W;
-  double distance = 0;
-};
-struct BoxCylinderPatch {
-  int count = 0;  // 0: no patch (use the closest point alone)
-  std::array<BoxCylinderPatchPoint, 2> points;
-};
+// A contact of a patch (narrow_phase_manifold.h), the box first: the normal from the box
+// towards the cylinder, the point on the box's surface (on_first_W), the distance.
+using BoxCylinderPatchPoint = ContactPatchPoint;
+using BoxCylinderPatch = ContactPatch;
 
 // When the closest points lie on a box face and the cylinder's side (its axis well away from
 // the face normal), the contact is a line: its two ends, clipped to the face, are returned with
@@ -104,12 +99,6 @@ class BoxCylinderCollisionAlgorithm : public btActivatingCollisionAlgorithm {
   static void Register(btCollisionDispatcher* dispatcher, CreateFunc* create);
 
  private:
-  void BulletFallback(const btCollisionObjectWrapper* body0, const btCollisionObjectWrapper* body1,
-                      const btDispatcherInfo& info, btManifoldResult* result);
-  // Makes the manifold's points the patch's, each old point matched to a new one handing on
-  // its impulses (warm start); false (the manifold untouched) if neither end is within reach.
-  bool ReplaceWithPatch(const BoxCylinderPatch& patch, bool box_is_body0, btManifoldResult* result);
-
   btPersistentManifold* manifold_;
   bool own_manifold_;
   bool patches_;

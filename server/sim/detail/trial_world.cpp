@@ -26,7 +26,7 @@ TrialWorld::TrialWorld(const TrialRequest& r, const hand::HandState& initial,
   pools.m_defaultMaxCollisionAlgorithmPoolSize = 64;
   configuration_ = std::make_unique<btDefaultCollisionConfiguration>(pools);
   dispatcher_ = std::make_unique<btCollisionDispatcher>(configuration_.get());
-  BoxCylinderCollisionAlgorithm::Register(dispatcher_.get(), &box_cylinder_);
+  narrow_phases_.RegisterOn(dispatcher_.get());
   broadphase_ = std::make_unique<btDbvtBroadphase>();
   solver_ = std::make_unique<btMultiBodyConstraintSolver>();
   world_ = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher_.get(), broadphase_.get(),

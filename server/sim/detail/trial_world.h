@@ -8,9 +8,9 @@
 #include <memory>
 #include <vector>
 
-#include "server/sim/detail/box_cylinder_collision.h"
 #include "server/sim/detail/bullet.h"
 #include "server/sim/detail/hand_rig.h"
+#include "server/sim/detail/narrow_phases.h"
 #include "server/sim/trial.h"
 
 namespace graspd::sim::detail {
@@ -64,9 +64,7 @@ class TrialWorld {
   double h_;
   Eigen::Isometry3d X_BO_;
   std::unique_ptr<btDefaultCollisionConfiguration> configuration_;
-  // The narrow phase of box/cylinder pairs (a finger link or the palm's boxes against a
-  // cylinder, box_cylinder_collision.h); outlives the dispatcher it is registered on.
-  BoxCylinderCollisionAlgorithm::CreateFunc box_cylinder_{/*with_patches=*/true};
+  NarrowPhases narrow_phases_;  // before the dispatcher they are registered on
   std::unique_ptr<btCollisionDispatcher> dispatcher_;
   std::unique_ptr<btDbvtBroadphase> broadphase_;
   std::unique_ptr<btMultiBodyConstraintSolver> solver_;
