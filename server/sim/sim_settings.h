@@ -7,24 +7,27 @@
 // request). The defaults were chosen by measurement (bench/sim/settings_study.cpp: nine trials
 // - the 35 mm cylinder under shake at mu 0.05, 0.1, 0.5, under lift at 3, 8 and 12 kg, a sphere
 // under shake, a box under gravity6, a capsule under tug - against 1 kHz with 100 iterations as
-// the reference). Measured on the shared development machine (CPU time, noisy):
+// the reference). Measured with graspd's exact box/cylinder and cylinder/cylinder contacts
+// (detail/narrow_phases.h) on the shared development machine (CPU time, quiet but noisy):
 //     setting        agree   mean / max |slip - reference|   us per step
-//     240 Hz x 8     8/9       6.1 / 35 mm                     46
-//     240 Hz x 12    8/9       5.5 / 37 mm                     52      <- default
-//     240 Hz x 20    8/9       5.5 / 35 mm                     65
-//     240 Hz x 30    9/9       5.1 / 34 mm                     90
-//     1 kHz x 8      9/9       0.8 / 3 mm                      51 (4.2x the steps)
-//     1 kHz x 20     9/9       0.4 / 1 mm                      79
-// The one 240 Hz disagreement is the borderline case (mu 0.1 under a 5 g shake: the reference
-// slips 16 mm, 240 Hz drops it); on the clear cases 240 Hz x 12 stays within 3 mm of the
-// reference. Hence:
+//     240 Hz x 8     8/9       2.5 / 6.2 mm                    39
+//     240 Hz x 12    8/9       2.3 / 9.6 mm                    40      <- default
+//     240 Hz x 20    9/9       1.9 / 9.9 mm                    52
+//     240 Hz x 30    8/9       0.8 / 2.5 mm                    65
+//     1 kHz x 8      9/9       1.9 / 14 mm                     37 (4.2x the steps)
+//     1 kHz x 20     9/9       0.8 / 4.0 mm                    54
+// The 240 Hz disagreements are the borderline case (mu 0.1 under a 5 g shake: the reference
+// slips 10 mm, 240 Hz x 12 holds it within 0.4 mm); on the clear cases 240 Hz x 12 stays
+// within 6 mm of the reference. (Before those contacts, with Bullet's GJK on the curved
+// shapes, the mean errors were 5-6 mm at 240 Hz.) Hence:
 //  * time_step_s = 1/240 s: the coarsest the brief allows, a quarter of the 1 kHz cost; use
 //    1e-3 (with 8 iterations) for borderline grasps.
-//  * solver_iterations = 12: fewer (8) doubles the slip error on the sphere and the box, more
-//    buy nothing until 30. The drives' reflected rotor inertia (hand_articulation.h) is what
-//    makes so few enough: without it the same squeeze needed more than 30.
+//  * solver_iterations = 12: fewer (8) raise the sphere's slip error by half (5.4 against
+//    3.5 mm; the reference slips 0.25 mm) for no measurable time, 20 agree on all nine cases
+//    for 30 % more time per step. The drives' reflected rotor inertia (hand_articulation.h)
+//    is what makes so few enough: without it the same squeeze needed more than 30.
 //    residual_threshold ends a step's sweeps early once the squared residual is below it
-//    (1e-9 (m/s)^2), which in a squeezing grasp rarely happens.
+//    (1e-9 (m/s)^2).
 //  * erp = 0.2 for contacts and joint limits (Bullet's default: penetration is corrected over
 //    ~5 steps; higher values inject energy into the three-finger squeeze), cfm = 0.
 //  * coupling_erp = 0.8: the effective error reduction of the distal = proximal / 3 gear
