@@ -13,6 +13,8 @@
 #include <random>
 #include <vector>
 
+#include "tests/sim/narrow_phase_test_support.h"
+
 namespace graspd::sim::detail {
 namespace {
 
@@ -31,81 +33,24 @@ constexpr double kOnSurfaceTol = 1e-9;
 // On a flat feature (the normal is a box face's) the normals agree to this (rad).
 constexpr double kFlatNormalTol = 1e-6;
 
-struct Reference {
-  bool has = false;
-  btVector3 normal;  // on B, towards A
-  btVector3 on_b;
-  double distance = 0;
-};
-
-// Bullet's GJK + EPA (what btConvexConvexAlgorithm runs), A and B in the order given.
-Reference Bullet(const btConvexShape& a, const btTransform& X_WA, const btConvexShape& b,
-                 const btTransform& X_WB) {
-  btVoronoiSimplexSolver simplex;
-  btGjkEpaPenetrationDepthSolver epa;
-  btGjkPairDetector gjk(&a, &b, &simplex, &epa);
-  btGjkPairDetector::ClosestPointInput input;
-  input.m_maximumDistanceSquared = 1e6;
-  input.m_transformA = X_WA;
-  input.m_transformB = X_WB;
-  btPointCollector out;
-  gjk.getClosestPoints(input, out, nullptr);
-  Reference r;
-  r.has = out.m_hasResult;
-  r.normal = out.m_normalOnBInWorld;
-  r.on_b = out.m_pointInWorld;
-  r.distance = out.m_distance;
-  return r;
-}
-
-// h_S(n): how far the shape (margin included) reaches along n, from its exact support.
-double Reach(const btConvexShape& s, const btTransform& X_WS, const btVector3& n_W) {
-  const btVector3 n_S = n_W * X_WS.getBasis();
-  const btVector3 p_S = s.localGetSupportVertexWithoutMarginNonVirtual(n_S);
-  return X_WS(p_S).dot(n_W) + s.getMargin();
-}
-
-btTransform RandomPose(std::mt19937_64& rng, double spread) {
-  std::normal_distribution<double> g(0.0, 1.0);
-  btQuaternion q(g(rng), g(rng), g(rng), g(rng));
-  q.normalize();
-  return btTransform(q, btVector3(g(rng), g(rng), g(rng)) * spread);
-}
-
-std::unique_ptr<btCylinderShape> MakeCylinder(double radius, double half_height, int up) {
-  if (up == 0) return std::make_unique<btCylinderShapeX>(btVector3(half_height, radius, radius));
-  if (up == 1) return std::make_unique<btCylinderShape>(btVector3(radius, half_height, radius));
-  return std::make_unique<btCylinderShapeZ>(btVector3(radius, radius, half_height));
-}
-
 // A box and a cylinder (its axis along its frame's up axis, z unless told).
 struct Shapes {
   btBoxShape box;
   std::unique_ptr<btCylinderShape> owned;
   btCylinderShape& cylinder;
   Shapes(const btVector3& half, double radius, double half_height, int up = 2)
-      : box(half), owned(MakeCylinder(radius, half_height, up)), cylinder(*owned) {
+      : box(half), owned(MakeCylinder(radius, half_height, up, kCylinderMargin)), cylinder(*owned) {
     box.setMargin(kBoxMargin);
-    cylinder.setMargin(kCylinderMargin);
   }
 };
 
 // Places the cylinder along direction u from the box so that Bullet's distance is `target`.
-btTransform PlaceAt(const Shapes& s, const btTransform& X_WBox, btTransform X_WCyl,
-                    const btVector3& u, double target) {
-  double lo = 0.0;  // the centres together: deep overlap
-  double hi = 1.0;  // far apart
-  for (int i = 0; i < 80; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    X_WCyl.setOrigin(X_WBox.getOrigin() + u * mid);
-    const Reference r = Bullet(s.cylinder, X_WCyl, s.box, X_WBox);
-    (r.distance < target ? lo : hi) = mid;
-  }
-  X_WCyl.setOrigin(X_WBox.getOrigin() + u * hi);
-  return X_WCyl;
+btTransform PlaceCylinderAt(const Shapes& s, const btTransform& X_WBox, const btTransform& X_WCyl,
+                            const btVector3& u, double target) {
+  return PlaceAt(s.box, X_WBox, s.cylinder, X_WCyl, u, target);
 }
 
-// How far a point lies outside the box's core / the cylinder's (0 inside).
+// How far a point lies outside the box's core (0 inside).
 double OutsideBoxCore(const btBoxShape& box, const btTransform& X_WBox, const btVector3& p_W) {
   const btVector3 p = X_WBox.invXform(p_W);
   const btVector3& e = box.getHalfExtentsWithoutMargin();
@@ -113,18 +58,6 @@ double OutsideBoxCore(const btBoxShape& box, const btTransform& X_WBox, const bt
                     std::clamp(p.z(), -e.z(), e.z()));
   return p.distance(q);
 }
-double OutsideCylinderCore(const btCylinderShape& cylinder, const btTransform& X_WCyl,
-                           const btVector3& p_W) {
-  const btVector3 p = X_WCyl.invXform(p_W);
-  const int up = cylinder.getUpAxis();
-  const int i = up == 0 ? 1 : 0;
-  const int j = up == 2 ? 1 : 2;
-  const btVector3& half = cylinder.getHalfExtentsWithoutMargin();
-  const double dr = std::max(std::hypot(p[i], p[j]) - half[i], 0.0);
-  const double dz = std::max(std::abs(p[up]) - half[up], 0.0);
-  return std::hypot(dr, dz);
-}
-
 // Bullet's own answer is not exact: on a curved feature its GJK (3.24, double) stops on a
 // degenerate simplex, here up to about 0.15 mm off (the certificate below shows which is
 // right). So against Bullet the answer must be at least as good (never a larger distance,
@@ -148,8 +81,8 @@ struct Check {
       return -Reach(s.cylinder, X_WCyl, -n) - Reach(s.box, X_WBox, n);
     };
     const double lower = separation(c.normal_W);
-    const btVector3 on_cyl = c.on_box_W + c.normal_W * c.distance;
-    const btVector3 core_box = c.on_box_W - c.normal_W * kBoxMargin;
+    const btVector3 on_cyl = c.on_first_W + c.normal_W * c.distance;
+    const btVector3 core_box = c.on_first_W - c.normal_W * kBoxMargin;
     const btVector3 core_cyl = on_cyl + c.normal_W * kCylinderMargin;
     EXPECT_LT(OutsideBoxCore(s.box, X_WBox, core_box), 1e-12) << what;
     EXPECT_LT(OutsideCylinderCore(s.cylinder, X_WCyl, core_cyl), 1e-12) << what;
@@ -157,7 +90,7 @@ struct Check {
     EXPECT_NEAR(upper, c.distance, 1e-12) << what;
     EXPECT_LE(upper - lower, kDistanceTol) << what;
     // Both points are their shape's extreme along the normal.
-    EXPECT_NEAR(c.on_box_W.dot(c.normal_W), Reach(s.box, X_WBox, c.normal_W), kOnSurfaceTol)
+    EXPECT_NEAR(c.on_first_W.dot(c.normal_W), Reach(s.box, X_WBox, c.normal_W), kOnSurfaceTol)
         << what;
     EXPECT_NEAR(on_cyl.dot(-c.normal_W), Reach(s.cylinder, X_WCyl, -c.normal_W), kOnSurfaceTol)
         << what;
@@ -170,54 +103,44 @@ struct Check {
 };
 
 // Random poses, each solved cold: separated within reach, touching, and overlapping within
-// the margins (the cores still apart).
-TEST(BoxCylinderCollisionTest, MatchesBulletOnRandomPoses) {
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> extent(0.003, 0.03);
-  std::uniform_real_distribution<double> gap(-0.9 * kMargins, kReach);
-  std::normal_distribution<double> g(0.0, 1.0);
+// the margins (the cores still apart), for a cylinder along each axis of its frame: z (the
+// lift's btCylinderShapeZ) with every tenth pose exactly touching, then x and y (Bullet's
+// btCylinderShapeX and btCylinderShape). Each stream of poses is drawn from its own seed, so
+// that the axes' poses do not depend on one another's count.
+TEST(BoxCylinderCollisionTest, MatchesBulletOnRandomPosesForEveryCylinderAxis) {
+  struct Stream {
+    unsigned seed;
+    std::vector<int> ups;  // the cylinder's axes, one after the other
+    int poses;             // per axis
+    int touching_every;    // every so many poses exactly touching (0: none)
+  };
+  const char* const kAxisName[] = {"x", "y", "z"};
   Check check;
-  for (int n = 0; n < 1500; ++n) {
-    const Shapes s(btVector3(extent(rng), extent(rng), extent(rng)), 0.035, 0.06);
-    const btTransform X_WBox = RandomPose(rng, 0.1);
-    const btVector3 u = btVector3(g(rng), g(rng), g(rng)).normalized();
-    const double target = n % 10 == 0 ? 0.0 : gap(rng);
-    const btTransform X_WCyl = PlaceAt(s, X_WBox, RandomPose(rng, 0.0), u, target);
-    btVector3 axis(0, 1, 0);
-    const BoxCylinderClosest c =
-        BoxCylinderDistance(s.box, X_WBox, s.cylinder, X_WCyl, kReach + 1e-3, &axis);
-    check(s, X_WBox, X_WCyl, c, "cold");
-    if (HasFailure()) {
-      ADD_FAILURE() << "pose " << n;
-      return;
-    }
-  }
-  RecordProperty("worst_distance_vs_bullet_m", std::to_string(check.worst_vs_bullet));
-}
-
-// The same for cylinders along x and y (Bullet's btCylinderShapeX and btCylinderShape).
-TEST(BoxCylinderCollisionTest, MatchesBulletForEveryCylinderAxis) {
-  std::mt19937_64 rng(17);
-  std::uniform_real_distribution<double> extent(0.003, 0.03);
-  std::uniform_real_distribution<double> gap(-0.9 * kMargins, kReach);
-  std::normal_distribution<double> g(0.0, 1.0);
-  Check check;
-  for (int up = 0; up < 2; ++up) {
-    for (int n = 0; n < 300; ++n) {
-      const Shapes s(btVector3(extent(rng), extent(rng), extent(rng)), 0.035, 0.06, up);
-      const btTransform X_WBox = RandomPose(rng, 0.1);
-      const btVector3 u = btVector3(g(rng), g(rng), g(rng)).normalized();
-      const btTransform X_WCyl = PlaceAt(s, X_WBox, RandomPose(rng, 0.0), u, gap(rng));
-      btVector3 axis(0, 1, 0);
-      const BoxCylinderClosest c =
-          BoxCylinderDistance(s.box, X_WBox, s.cylinder, X_WCyl, kReach + 1e-3, &axis);
-      check(s, X_WBox, X_WCyl, c, up == 0 ? "x" : "y");
-      if (HasFailure()) {
-        ADD_FAILURE() << "up " << up << " pose " << n;
-        return;
+  for (const Stream& stream : {Stream{11, {2}, 1500, 10}, Stream{17, {0, 1}, 300, 0}}) {
+    std::mt19937_64 rng(stream.seed);
+    std::uniform_real_distribution<double> extent(0.003, 0.03);
+    std::uniform_real_distribution<double> gap(-0.9 * kMargins, kReach);
+    std::normal_distribution<double> g(0.0, 1.0);
+    for (int up : stream.ups) {
+      for (int n = 0; n < stream.poses; ++n) {
+        const Shapes s(btVector3(extent(rng), extent(rng), extent(rng)), 0.035, 0.06, up);
+        const btTransform X_WBox = RandomPose(rng, 0.1);
+        const btVector3 u = btVector3(g(rng), g(rng), g(rng)).normalized();
+        const bool touching = stream.touching_every > 0 && n % stream.touching_every == 0;
+        const double target = touching ? 0.0 : gap(rng);
+        const btTransform X_WCyl = PlaceCylinderAt(s, X_WBox, RandomPose(rng, 0.0), u, target);
+        btVector3 axis(0, 1, 0);
+        const BoxCylinderClosest c =
+            BoxCylinderDistance(s.box, X_WBox, s.cylinder, X_WCyl, kReach + 1e-3, &axis);
+        check(s, X_WBox, X_WCyl, c, kAxisName[up]);
+        if (HasFailure()) {
+          ADD_FAILURE() << "up " << up << " pose " << n;
+          return;
+        }
       }
     }
   }
+  RecordProperty("worst_distance_vs_bullet_m", std::to_string(check.worst_vs_bullet));
 }
 
 // Faces laid against the cylinder (the grasp's usual contact): the closest points are a flat
@@ -235,7 +158,7 @@ TEST(BoxCylinderCollisionTest, FaceContactsHaveTheFaceNormal) {
     R.setEulerZYX(0.0, n % 3 == 0 ? (n % 2 == 0 ? 0.0 : M_PI) : M_PI / 2, 10 * tilt(rng));
     const btTransform X_BoxCyl(R, btVector3(0, 0, 0));
     const btVector3 up = X_WBox.getBasis().getColumn(2);
-    const btTransform X_WCyl = PlaceAt(s, X_WBox, X_WBox * X_BoxCyl, up, gap(rng));
+    const btTransform X_WCyl = PlaceCylinderAt(s, X_WBox, X_WBox * X_BoxCyl, up, gap(rng));
     btVector3 axis(0, 1, 0);
     const BoxCylinderClosest c =
         BoxCylinderDistance(s.box, X_WBox, s.cylinder, X_WCyl, kReach + 1e-3, &axis);
@@ -259,7 +182,7 @@ TEST(BoxCylinderCollisionTest, WarmStartedSequenceMatchesBullet) {
     const Shapes s(btVector3(0.01, 0.025, 0.006), 0.035, 0.06);
     btTransform X_WBox = RandomPose(rng, 0.1);
     const btVector3 u = btVector3(g(rng), g(rng), g(rng)).normalized();
-    btTransform X_WCyl = PlaceAt(s, X_WBox, RandomPose(rng, 0.0), u, 0.0);
+    btTransform X_WCyl = PlaceCylinderAt(s, X_WBox, RandomPose(rng, 0.0), u, 0.0);
     btVector3 axis = X_WBox.invXform(X_WCyl.getOrigin());
     const btVector3 drift = btVector3(g(rng), g(rng), g(rng)) * 2e-5;
     const btVector3 spin = btVector3(g(rng), g(rng), g(rng)) * 2e-4;
@@ -305,47 +228,7 @@ TEST(BoxCylinderCollisionTest, OverlappingCoresAreLeftToBullet) {
 
 // --- The algorithm in a dispatcher, against Bullet's convex-convex algorithm ---------------
 
-struct Pair {
-  std::unique_ptr<btDefaultCollisionConfiguration> config =
-      std::make_unique<btDefaultCollisionConfiguration>();
-  std::unique_ptr<btCollisionDispatcher> dispatcher =
-      std::make_unique<btCollisionDispatcher>(config.get());
-  BoxCylinderCollisionAlgorithm::CreateFunc create;
-  const btCollisionObject* last_body0 = nullptr;  // the manifold's body0 (its points' A)
-  explicit Pair(bool ours, bool patches = false) : create(patches) {
-    if (ours) BoxCylinderCollisionAlgorithm::Register(dispatcher.get(), &create);
-  }
-
-  // One processCollision of body0 against body1; the manifold's points afterwards.
-  std::vector<btManifoldPoint> Collide(btCollisionObject* o0, btCollisionObject* o1,
-                                       btCollisionAlgorithm** keep = nullptr) {
-    const btCollisionObjectWrapper w0(nullptr, o0->getCollisionShape(), o0, o0->getWorldTransform(),
-                                      -1, -1);
-    const btCollisionObjectWrapper w1(nullptr, o1->getCollisionShape(), o1, o1->getWorldTransform(),
-                                      -1, -1);
-    btCollisionAlgorithm* algorithm = keep != nullptr ? *keep : nullptr;
-    if (algorithm == nullptr)
-      algorithm = dispatcher->findAlgorithm(&w0, &w1, nullptr, BT_CONTACT_POINT_ALGORITHMS);
-    btManifoldResult result(&w0, &w1);
-    btDispatcherInfo info;
-    algorithm->processCollision(&w0, &w1, info, &result);
-    btManifoldArray manifolds;
-    algorithm->getAllContactManifolds(manifolds);
-    std::vector<btManifoldPoint> points;
-    for (int m = 0; m < manifolds.size(); ++m) {
-      last_body0 = manifolds[m]->getBody0();
-      for (int i = 0; i < manifolds[m]->getNumContacts(); ++i)
-        points.push_back(manifolds[m]->getContactPoint(i));
-    }
-    if (keep != nullptr) {
-      *keep = algorithm;
-    } else {
-      algorithm->~btCollisionAlgorithm();
-      dispatcher->freeCollisionAlgorithm(algorithm);
-    }
-    return points;
-  }
-};
+using Pair = DispatcherPair<BoxCylinderCollisionAlgorithm>;
 
 // Our manifold point against Bullet's (only approximate, see kBulletTol), against the core
 // query's answer (exactly), and with each point on its own body's surface: a swap of the
@@ -403,7 +286,7 @@ TEST(BoxCylinderCollisionTest, ManifoldMatchesBulletInEveryOrder) {
     const btVector3 u = btVector3(g(rng), g(rng), g(rng)).normalized();
     // Every fourth pose is deep (the fallback path).
     const double target = n % 4 == 0 ? -0.004 : gap(rng);
-    const btTransform X_WCyl = PlaceAt(s, X_WBox, RandomPose(rng, 0.0), u, target);
+    const btTransform X_WCyl = PlaceCylinderAt(s, X_WBox, RandomPose(rng, 0.0), u, target);
     // As a compound's child at an offset, the other body a plain object.
     const btTransform X_ChildOffset = RandomPose(rng, 0.02);
     btCompoundShape compound_box(false);
@@ -411,12 +294,8 @@ TEST(BoxCylinderCollisionTest, ManifoldMatchesBulletInEveryOrder) {
     btCompoundShape compound_cyl(false);
     compound_cyl.addChildShape(X_ChildOffset, const_cast<btCylinderShape*>(&s.cylinder));
     for (int variant = 0; variant < 3; ++variant) {
-      btCollisionObject box;
-      btCollisionObject cylinder;
-      box.setCollisionShape(const_cast<btBoxShape*>(&s.box));
-      box.setWorldTransform(X_WBox);
-      cylinder.setCollisionShape(const_cast<btCylinderShape*>(&s.cylinder));
-      cylinder.setWorldTransform(X_WCyl);
+      PlacedObject box(&s.box, X_WBox);
+      PlacedObject cylinder(&s.cylinder, X_WCyl);
       if (variant == 1) {
         box.setCollisionShape(&compound_box);
         box.setWorldTransform(X_WBox * X_ChildOffset.inverse());
@@ -499,12 +378,8 @@ TEST(BoxCylinderCollisionTest, SidePatchIsTheClippedContactLine) {
       ends_gap.push_back(q.z() - e.z() - kMargins);
       ends_on_box.push_back(X_WBox(btVector3(q.x(), q.y(), e.z() + kBoxMargin)));
     }
-    btCollisionObject box;
-    btCollisionObject cylinder;
-    box.setCollisionShape(const_cast<btBoxShape*>(&s.box));
-    box.setWorldTransform(X_WBox);
-    cylinder.setCollisionShape(const_cast<btCylinderShape*>(&s.cylinder));
-    cylinder.setWorldTransform(X_WCyl);
+    PlacedObject box(&s.box, X_WBox);
+    PlacedObject cylinder(&s.cylinder, X_WCyl);
     const btVector3 face_normal_W = X_WBox.getBasis().getColumn(2);
     for (int order = 0; order < 2; ++order) {
       Pair ours(true, /*patches=*/true);
@@ -515,7 +390,7 @@ TEST(BoxCylinderCollisionTest, SidePatchIsTheClippedContactLine) {
         btVector3 axis(0, 1, 0);
         const BoxCylinderClosest c =
             BoxCylinderDistance(s.box, X_WBox, s.cylinder, X_WCyl, 0.01, &axis);
-        const BoxCylinderPatch patch = BoxCylinderSidePatch(s.box, X_WBox, s.cylinder, X_WCyl, c);
+        const ContactPatch patch = BoxCylinderSidePatch(s.box, X_WBox, s.cylinder, X_WCyl, c);
         std::printf("closest d=%.9g n_Box=(%g %g %g) patch=%d ends %.9g %.9g t0=%g t1=%g gap0=%g\n",
                     c.distance, (c.normal_W * X_WBox.getBasis()).x(),
                     (c.normal_W * X_WBox.getBasis()).y(), (c.normal_W * X_WBox.getBasis()).z(),
@@ -574,12 +449,8 @@ TEST(BoxCylinderCollisionTest, EdgePatchIsTheClippedEdge) {
       want_distance[end] = to_axis - r - kMargins;
       want_on_box[end] = X_WBox(q) + want_normal[end] * kBoxMargin;
     }
-    btCollisionObject box;
-    btCollisionObject cylinder;
-    box.setCollisionShape(const_cast<btBoxShape*>(&s.box));
-    box.setWorldTransform(X_WBox);
-    cylinder.setCollisionShape(const_cast<btCylinderShape*>(&s.cylinder));
-    cylinder.setWorldTransform(X_WCyl);
+    PlacedObject box(&s.box, X_WBox);
+    PlacedObject cylinder(&s.cylinder, X_WCyl);
     for (int order = 0; order < 2; ++order) {
       btCollisionObject* o0 = order == 0 ? &box : &cylinder;
       btCollisionObject* o1 = order == 0 ? &cylinder : &box;
@@ -608,11 +479,8 @@ TEST(BoxCylinderCollisionTest, PatchReplacesTheManifoldsPoints) {
   const btVector3 e(0.012, 0.02, 0.005);
   const Shapes s(e + btVector3(kBoxMargin, kBoxMargin, kBoxMargin), 0.035 + kCylinderMargin,
                  0.06 + kCylinderMargin);
-  btCollisionObject box;
-  btCollisionObject cylinder;
-  box.setCollisionShape(const_cast<btBoxShape*>(&s.box));
-  box.setWorldTransform(btTransform::getIdentity());
-  cylinder.setCollisionShape(const_cast<btCylinderShape*>(&s.cylinder));
+  PlacedObject box(&s.box, btTransform::getIdentity());
+  PlacedObject cylinder(&s.cylinder, btTransform::getIdentity());  // moved below
   Pair ours(true, /*patches=*/true);
   btCollisionAlgorithm* algorithm = nullptr;
   for (int step = 0; step < 50; ++step) {

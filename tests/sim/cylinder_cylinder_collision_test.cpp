@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "tests/sim/narrow_phase_test_support.h"
+
 namespace graspd::sim::detail {
 namespace {
 
@@ -34,20 +36,6 @@ constexpr double kDistanceTol = 1e-8 + 1e-12;
 // Bullet is not exact on curved shapes: ours must be as good and close to it.
 constexpr double kBulletTol = 5e-4;
 
-std::unique_ptr<btCylinderShape> MakeCylinder(double radius, double half_height, int up,
-                                              double margin) {
-  std::unique_ptr<btCylinderShape> c;
-  if (up == 0) {
-    c = std::make_unique<btCylinderShapeX>(btVector3(half_height, radius, radius));
-  } else if (up == 1) {
-    c = std::make_unique<btCylinderShape>(btVector3(radius, half_height, radius));
-  } else {
-    c = std::make_unique<btCylinderShapeZ>(btVector3(radius, radius, half_height));
-  }
-  c->setMargin(margin);
-  return c;
-}
-
 struct Shapes {
   std::unique_ptr<btCylinderShape> a;  // the palm's
   std::unique_ptr<btCylinderShape> b;  // the object's
@@ -56,20 +44,7 @@ struct Shapes {
   Shapes() : Shapes(0.0445, 0.03, 2, 0.035, 0.06, 2) {}
 };
 
-btTransform RandomPose(std::mt19937_64& rng, double spread) {
-  std::normal_distribution<double> g(0.0, 1.0);
-  btQuaternion q(g(rng), g(rng), g(rng), g(rng));
-  q.normalize();
-  return btTransform(q, btVector3(g(rng), g(rng), g(rng)) * spread);
-}
-
-struct Reference {
-  bool has = false;
-  btVector3 normal;  // on B, towards A
-  double distance = 0;
-};
-
-// Bullet's GJK + EPA (what btConvexConvexAlgorithm runs), counting EPA's runs.
+// Bullet's EPA, counting its runs.
 struct CountingEpa : btConvexPenetrationDepthSolver {
   btGjkEpaPenetrationDepthSolver epa;
   int calls = 0;
@@ -80,55 +55,10 @@ struct CountingEpa : btConvexPenetrationDepthSolver {
     return epa.calcPenDepth(simplex, a, b, X_WA, X_WB, v, pa, pb, draw);
   }
 };
-Reference Bullet(const btConvexShape& a, const btTransform& X_WA, const btConvexShape& b,
-                 const btTransform& X_WB, CountingEpa* count = nullptr) {
-  btVoronoiSimplexSolver simplex;
-  CountingEpa local;
-  CountingEpa* epa = count != nullptr ? count : &local;
-  btGjkPairDetector gjk(&a, &b, &simplex, epa);
-  btGjkPairDetector::ClosestPointInput input;
-  input.m_maximumDistanceSquared = 1e6;
-  input.m_transformA = X_WA;
-  input.m_transformB = X_WB;
-  btPointCollector out;
-  gjk.getClosestPoints(input, out, nullptr);
-  Reference r;
-  r.has = out.m_hasResult;
-  r.normal = out.m_normalOnBInWorld;
-  r.distance = out.m_distance;
-  return r;
-}
-
-// How far the shape (margin included) reaches along n, from its exact support.
-double Reach(const btConvexShape& s, const btTransform& X_WS, const btVector3& n_W) {
-  const btVector3 n_S = n_W * X_WS.getBasis();
-  return X_WS(s.localGetSupportVertexWithoutMarginNonVirtual(n_S)).dot(n_W) + s.getMargin();
-}
-
-double OutsideCylinderCore(const btCylinderShape& cylinder, const btTransform& X_WCyl,
-                           const btVector3& p_W) {
-  const btVector3 p = X_WCyl.invXform(p_W);
-  const int up = cylinder.getUpAxis();
-  const int i = up == 0 ? 1 : 0;
-  const int j = up == 2 ? 1 : 2;
-  const btVector3& half = cylinder.getHalfExtentsWithoutMargin();
-  const double dr = std::max(std::hypot(p[i], p[j]) - half[i], 0.0);
-  const double dz = std::max(std::abs(p[up]) - half[up], 0.0);
-  return std::hypot(dr, dz);
-}
-
 // Places B along u from A so that Bullet's distance is `target` (Bullet only places).
-btTransform PlaceAt(const Shapes& s, const btTransform& X_WA, btTransform X_WB, const btVector3& u,
-                    double target) {
-  double lo = 0.0;
-  double hi = 1.0;
-  for (int i = 0; i < 80; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    X_WB.setOrigin(X_WA.getOrigin() + u * mid);
-    (Bullet(*s.b, X_WB, *s.a, X_WA).distance < target ? lo : hi) = mid;
-  }
-  X_WB.setOrigin(X_WA.getOrigin() + u * hi);
-  return X_WB;
+btTransform PlaceBAt(const Shapes& s, const btTransform& X_WA, const btTransform& X_WB,
+                     const btVector3& u, double target) {
+  return PlaceAt(*s.a, X_WA, *s.b, X_WB, u, target);
 }
 
 // Certifies one answer (A, B in the order given): the witness points lie in their cores and
@@ -142,8 +72,8 @@ struct Check {
     EXPECT_NEAR(c.normal_W.length(), 1.0, 1e-12) << what;
     const btVector3& n = c.normal_W;
     const double lower = -Reach(b, X_WB, -n) - Reach(a, X_WA, n);
-    const btVector3 on_b = c.on_a_W + n * c.distance;
-    const btVector3 core_a = c.on_a_W - n * a.getMargin();
+    const btVector3 on_b = c.on_first_W + n * c.distance;
+    const btVector3 core_a = c.on_first_W - n * a.getMargin();
     const btVector3 core_b = on_b + n * b.getMargin();
     EXPECT_LT(OutsideCylinderCore(a, X_WA, core_a), 1e-12) << what;
     EXPECT_LT(OutsideCylinderCore(b, X_WB, core_b), 1e-12) << what;
@@ -187,7 +117,7 @@ TEST(CylinderCylinderCollisionTest, ExactOnRandomPosesInBothOrders) {
       R.setEulerZYX(0.0, n % 8 == 0 ? 0.0 : M_PI / 2, 0.0);
       X_WB.setBasis(X_WA.getBasis() * R);
     }
-    X_WB = PlaceAt(s, X_WA, X_WB, u, gap(rng));
+    X_WB = PlaceBAt(s, X_WA, X_WB, u, gap(rng));
     const CylinderCylinderClosest ab = Solve(*s.a, X_WA, *s.b, X_WB);
     check(*s.a, X_WA, *s.b, X_WB, ab, "A,B");
     const CylinderCylinderClosest ba = Solve(*s.b, X_WB, *s.a, X_WA);
@@ -222,7 +152,7 @@ TEST(CylinderCylinderCollisionTest, WarmStartedPalmSequencesAreExact) {
     R.setEulerZYX(0.0, M_PI / 2 + tilt, M_PI * unit(rng));  // (x, y, z): B's axis level, turned
     const btVector3 up = X_WA.getBasis().getColumn(2);
     btTransform X_WB =
-        PlaceAt(s, X_WA, btTransform(X_WA.getBasis() * R, btVector3(0, 0, 0)), up, -0.0005);
+        PlaceBAt(s, X_WA, btTransform(X_WA.getBasis() * R, btVector3(0, 0, 0)), up, -0.0005);
     X_WB.setOrigin(X_WB.getOrigin() +
                    X_WA.getBasis() * btVector3(0.005 * unit(rng), 0.005 * unit(rng), 0));
     btVector3 axis = X_WA.invXform(X_WB.getOrigin());
@@ -276,19 +206,15 @@ TEST(CylinderCylinderCollisionTest, BulletRunsEpaOnlyOnOverlappingCores) {
     const bool overlap = n % 2 == 0;
     const double target = overlap ? -0.00245 + 0.00085 * unit(rng) : -0.0001 + 0.00085 * unit(rng);
     const btTransform X_WB =
-        PlaceAt(s, X_WA, btTransform(X_WA.getBasis() * R, btVector3(0, 0, 0)), up, target);
+        PlaceBAt(s, X_WA, btTransform(X_WA.getBasis() * R, btVector3(0, 0, 0)), up, target);
     const CylinderCylinderClosest c = Solve(*s.a, X_WA, *s.b, X_WB);
     if (overlap) {
       EXPECT_EQ(c.status, Status::kOverlap) << "pose " << n;
     } else {
       EXPECT_EQ(c.status, Status::kContact) << "pose " << n;
     }
-    btCollisionObject a;
-    btCollisionObject b;
-    a.setCollisionShape(s.a.get());
-    a.setWorldTransform(X_WA);
-    b.setCollisionShape(s.b.get());
-    b.setWorldTransform(X_WB);
+    PlacedObject a(s.a.get(), X_WA);
+    PlacedObject b(s.b.get(), X_WB);
     const btCollisionObjectWrapper w0(nullptr, s.a.get(), &a, X_WA, -1, -1);
     const btCollisionObjectWrapper w1(nullptr, s.b.get(), &b, X_WB, -1, -1);
     btCollisionAlgorithm* algorithm =
@@ -318,39 +244,7 @@ TEST(CylinderCylinderCollisionTest, OverlappingCoresAreLeftToBullet) {
 
 // --- The algorithm in a dispatcher ----------------------------------------------------------
 
-struct Pair {
-  std::unique_ptr<btDefaultCollisionConfiguration> config =
-      std::make_unique<btDefaultCollisionConfiguration>();
-  std::unique_ptr<btCollisionDispatcher> dispatcher =
-      std::make_unique<btCollisionDispatcher>(config.get());
-  CylinderCylinderCollisionAlgorithm::CreateFunc create;
-  const btCollisionObject* last_body0 = nullptr;
-  explicit Pair(bool ours, bool patches = false) : create(patches) {
-    if (ours) CylinderCylinderCollisionAlgorithm::Register(dispatcher.get(), &create);
-  }
-  std::vector<btManifoldPoint> Collide(btCollisionObject* o0, btCollisionObject* o1) {
-    const btCollisionObjectWrapper w0(nullptr, o0->getCollisionShape(), o0, o0->getWorldTransform(),
-                                      -1, -1);
-    const btCollisionObjectWrapper w1(nullptr, o1->getCollisionShape(), o1, o1->getWorldTransform(),
-                                      -1, -1);
-    btCollisionAlgorithm* algorithm =
-        dispatcher->findAlgorithm(&w0, &w1, nullptr, BT_CONTACT_POINT_ALGORITHMS);
-    btManifoldResult result(&w0, &w1);
-    btDispatcherInfo info;
-    algorithm->processCollision(&w0, &w1, info, &result);
-    btManifoldArray manifolds;
-    algorithm->getAllContactManifolds(manifolds);
-    std::vector<btManifoldPoint> points;
-    for (int m = 0; m < manifolds.size(); ++m) {
-      last_body0 = manifolds[m]->getBody0();
-      for (int i = 0; i < manifolds[m]->getNumContacts(); ++i)
-        points.push_back(manifolds[m]->getContactPoint(i));
-    }
-    algorithm->~btCollisionAlgorithm();
-    dispatcher->freeCollisionAlgorithm(algorithm);
-    return points;
-  }
-};
+using Pair = DispatcherPair<CylinderCylinderCollisionAlgorithm>;
 
 // Whichever body comes first and whichever is a compound's child (the palm), the manifold's
 // point is the exact one, on the right bodies; deep poses are Bullet's own answer.
@@ -366,19 +260,15 @@ TEST(CylinderCylinderCollisionTest, ManifoldIsRightInEveryOrder) {
     const btTransform X_WA = RandomPose(rng, 0.1);
     const btVector3 u = btVector3(g(rng), g(rng), g(rng)).normalized();
     const bool deep = n % 4 == 0;
-    const btTransform X_WB = PlaceAt(s, X_WA, RandomPose(rng, 0.0), u, deep ? -0.004 : gap(rng));
+    const btTransform X_WB = PlaceBAt(s, X_WA, RandomPose(rng, 0.0), u, deep ? -0.004 : gap(rng));
     const btTransform X_ChildOffset = RandomPose(rng, 0.02);
     btCompoundShape compound_a(false);
     compound_a.addChildShape(X_ChildOffset, s.a.get());
     btCompoundShape compound_b(false);
     compound_b.addChildShape(X_ChildOffset, s.b.get());
     for (int variant = 0; variant < 3; ++variant) {
-      btCollisionObject a;
-      btCollisionObject b;
-      a.setCollisionShape(s.a.get());
-      a.setWorldTransform(X_WA);
-      b.setCollisionShape(s.b.get());
-      b.setWorldTransform(X_WB);
+      PlacedObject a(s.a.get(), X_WA);
+      PlacedObject b(s.b.get(), X_WB);
       if (variant == 1) {
         a.setCollisionShape(&compound_a);
         a.setWorldTransform(X_WA * X_ChildOffset.inverse());
@@ -486,16 +376,12 @@ TEST(CylinderCylinderCollisionTest, CapOnSidePatchIsTheClippedLine) {
       btCompoundShape compound_a(false);
       const btTransform X_ChildOffset = RandomPose(rng, 0.02);
       compound_a.addChildShape(X_ChildOffset, s.a.get());
-      btCollisionObject a;
-      btCollisionObject b;
-      a.setCollisionShape(s.a.get());
-      a.setWorldTransform(X_WA);
+      PlacedObject a(s.a.get(), X_WA);
+      PlacedObject b(s.b.get(), X_WB);
       if (variant == 1) {
         a.setCollisionShape(&compound_a);
         a.setWorldTransform(X_WA * X_ChildOffset.inverse());
       }
-      b.setCollisionShape(s.b.get());
-      b.setWorldTransform(X_WB);
       for (int order = 0; order < 2; ++order) {
         Pair ours(true, /*patches=*/true);
         btCollisionObject* o0 = order == 0 ? &a : &b;
@@ -537,12 +423,8 @@ TEST(CylinderCylinderCollisionTest, CapOnSidePatchWorksTheOtherWayRound) {
   const btTransform X_WB(btQuaternion::getIdentity(),
                          btVector3(0.01, 0.005, 0.035 + kMargins + 0.03 + gap));
   Pair ours(true, /*patches=*/true);
-  btCollisionObject a;
-  btCollisionObject b;
-  a.setCollisionShape(s.a.get());
-  a.setWorldTransform(X_WA);
-  b.setCollisionShape(s.b.get());
-  b.setWorldTransform(X_WB);
+  PlacedObject a(s.a.get(), X_WA);
+  PlacedObject b(s.b.get(), X_WB);
   const std::vector<btManifoldPoint> got = ours.Collide(&a, &b);
   ASSERT_EQ(got.size(), 2u);
   // A's top generator (y = 0) clipped to B's disc (radius 44.5 mm round (0.01, 0.005)).

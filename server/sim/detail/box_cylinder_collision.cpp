@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "server/sim/detail/convex_gjk.h"
+#include "server/sim/detail/line_patch.h"
 
 namespace graspd::sim::detail {
 namespace {
@@ -17,25 +18,20 @@ using gjk::GjkRun;
 using gjk::kInterior;
 using gjk::kTouchingCores;
 using gjk::MakeCylinderCore;
+using line_patch::CoreFace;
+using line_patch::FaceAlong;
+using line_patch::Generator;
+using line_patch::GeneratorNearest;
+using line_patch::kMinPatchLength;
+using line_patch::kPatchConsistency;
+using line_patch::LineOnFace;
 
-// The closest points' normal must be this close to a box face's (cosine; 20 mrad) for a line
-// patch: on the face's interior it is the face's normal exactly; at the face's edge it turns
-// away as the cylinder rolls over the edge (the patch's own check below then decides).
-constexpr double kFaceCosine = 0.9998;
-// The cylinder's axis must be at least this far from the face normal (|cosine| at most): a
-// steeper cylinder touches with its rim, which the closest point describes.
-constexpr double kMaxAxisCosine = 0.5;
 // A box edge must be this close to parallel to the cylinder's axis (cosine; 50 mrad) for an
 // edge patch.
 constexpr double kEdgeParallelCosine = 0.99875;
 // A coordinate of the box's closest point within this (relative) of the half extent is on the
 // core's boundary.
 constexpr double kOnBound = 1e-12;
-// A clipped contact line shorter than this (m) is a point.
-constexpr double kMinPatchLength = 1e-4;
-// The patch's nearest end must reproduce the closest distance to this (m), or the closest
-// points are not where the patch assumes (e.g. beyond the face's edge).
-constexpr double kPatchConsistency = 1e-6;
 
 }  // namespace
 
@@ -56,7 +52,7 @@ BoxCylinderClosest BoxCylinderDistance(const btBoxShape& box, const btTransform&
     }
     out.status = BoxCylinderClosest::Status::kContact;
     out.normal_W = X_WBox.getBasis() * n_Box;
-    out.on_box_W = X_WBox(on_core + n_Box * box.getMargin());
+    out.on_first_W = X_WBox(on_core + n_Box * box.getMargin());
     return out;
   };
 
@@ -97,63 +93,42 @@ BoxCylinderClosest BoxCylinderDistance(const btBoxShape& box, const btTransform&
   return finish(run.v / core, Combine(run.s, run.s.b), core);
 }
 
-BoxCylinderPatch BoxCylinderSidePatch(const btBoxShape& box, const btTransform& X_WBox,
-                                      const btCylinderShape& cylinder, const btTransform& X_WCyl,
-                                      const BoxCylinderClosest& closest) {
-  BoxCylinderPatch patch;
+ContactPatch BoxCylinderSidePatch(const btBoxShape& box, const btTransform& X_WBox,
+                                  const btCylinderShape& cylinder, const btTransform& X_WCyl,
+                                  const BoxCylinderClosest& closest) {
+  ContactPatch patch;
   if (closest.status != BoxCylinderClosest::Status::kContact) return patch;
   const btVector3 n_Box = closest.normal_W * X_WBox.getBasis();  // R^T n_W
   const int k = n_Box.absolute().maxAxis();
-  if (std::abs(n_Box[k]) < kFaceCosine) return patch;
-  const double sign = n_Box[k] < 0 ? -1.0 : 1.0;
-  btVector3 f(0, 0, 0);
-  f[k] = sign;  // the face's outward normal
-  const CylinderCore cyl = MakeCylinderCore(X_WBox, cylinder, X_WCyl);
-  const btVector3 axis = cyl.Axis();
-  const double axis_cos = axis.dot(f);
-  if (std::abs(axis_cos) > kMaxAxisCosine) return patch;
-  // The cylinder's generator nearest the face: in every cross-section the point farthest
-  // along -f, so each of its points has its exact gap to the face's plane.
-  const btVector3 towards_face = (-f + axis * axis_cos).normalized();
-  const btVector3 base = cyl.t + towards_face * cyl.radius;
   const btVector3& e = box.getHalfExtentsWithoutMargin();
+  CoreFace face;
+  if (!FaceAlong(n_Box, k, e[k], &face)) return patch;
+  const CylinderCore cyl = MakeCylinderCore(X_WBox, cylinder, X_WCyl);
+  Generator g;
+  if (!GeneratorNearest(cyl, face.Normal(), &g)) return patch;
+  // The generator clipped to the face's rectangle.
   double t0 = -cyl.half_height;
   double t1 = cyl.half_height;
   for (int i = 0; i < 3; ++i) {
     if (i == k) continue;
     // |base_i + t axis_i| <= e_i
-    if (std::abs(axis[i]) < 1e-12) {
-      if (std::abs(base[i]) > e[i]) return patch;
+    if (std::abs(g.axis[i]) < 1e-12) {
+      if (std::abs(g.base[i]) > e[i]) return patch;
       continue;
     }
-    double lo = (-e[i] - base[i]) / axis[i];
-    double hi = (e[i] - base[i]) / axis[i];
+    double lo = (-e[i] - g.base[i]) / g.axis[i];
+    double hi = (e[i] - g.base[i]) / g.axis[i];
     if (lo > hi) std::swap(lo, hi);
     t0 = std::max(t0, lo);
     t1 = std::min(t1, hi);
   }
-  if (t1 - t0 < kMinPatchLength) return patch;
-  const double margins = box.getMargin() + cylinder.getMargin();
-  double nearest = 0;
-  for (int end = 0; end < 2; ++end) {
-    const btVector3 q = base + axis * (end == 0 ? t0 : t1);
-    btVector3 on_face = q;
-    on_face[k] = sign * e[k];
-    BoxCylinderPatchPoint& p = patch.points[static_cast<std::size_t>(end)];
-    p.normal_W = X_WBox.getBasis() * f;
-    p.distance = sign * q[k] - e[k] - margins;
-    p.on_first_W = X_WBox(on_face + f * box.getMargin());
-    nearest = end == 0 ? p.distance : std::min(nearest, p.distance);
-  }
-  if (std::abs(nearest - closest.distance) > kPatchConsistency) return patch;
-  patch.count = 2;
-  return patch;
+  return LineOnFace(face, g, t0, t1, box, X_WBox, cylinder, closest.distance);
 }
 
-BoxCylinderPatch BoxCylinderEdgePatch(const btBoxShape& box, const btTransform& X_WBox,
-                                      const btCylinderShape& cylinder, const btTransform& X_WCyl,
-                                      const BoxCylinderClosest& closest) {
-  BoxCylinderPatch patch;
+ContactPatch BoxCylinderEdgePatch(const btBoxShape& box, const btTransform& X_WBox,
+                                  const btCylinderShape& cylinder, const btTransform& X_WCyl,
+                                  const BoxCylinderClosest& closest) {
+  ContactPatch patch;
   if (closest.status != BoxCylinderClosest::Status::kContact) return patch;
   // The edge direction nearest the cylinder's axis must be nearly parallel to it, and the
   // closest point on the box's core on such an edge (or at its corner): its other two
@@ -163,7 +138,7 @@ BoxCylinderPatch BoxCylinderEdgePatch(const btBoxShape& box, const btTransform& 
   const int k = axis.absolute().maxAxis();
   if (std::abs(axis[k]) < kEdgeParallelCosine) return patch;
   const btVector3 n_Box = closest.normal_W * X_WBox.getBasis();  // R^T n_W
-  const btVector3 p = X_WBox.invXform(closest.on_box_W) - n_Box * box.getMargin();
+  const btVector3 p = X_WBox.invXform(closest.on_first_W) - n_Box * box.getMargin();
   const btVector3& e = box.getHalfExtentsWithoutMargin();
   for (int i = 0; i < 3; ++i) {
     if (i != k && std::abs(std::abs(p[i]) - e[i]) > kOnBound * e[i]) return patch;
@@ -189,7 +164,7 @@ BoxCylinderPatch BoxCylinderEdgePatch(const btBoxShape& box, const btTransform& 
     const double reach = radial.length();
     if (!(reach > cyl.radius)) return patch;  // the edge pierces the core: GJK's point
     const btVector3 n = -radial / reach;      // from the box towards the cylinder
-    BoxCylinderPatchPoint& out = patch.points[static_cast<std::size_t>(end)];
+    ContactPatchPoint& out = patch.points[static_cast<std::size_t>(end)];
     out.normal_W = X_WBox.getBasis() * n;
     out.distance = reach - cyl.radius - margins;
     out.on_first_W = X_WBox(q + n * box.getMargin());
@@ -200,93 +175,14 @@ BoxCylinderPatch BoxCylinderEdgePatch(const btBoxShape& box, const btTransform& 
   return patch;
 }
 
-BoxCylinderCollisionAlgorithm::BoxCylinderCollisionAlgorithm(
-    btPersistentManifold* manifold, const btCollisionAlgorithmConstructionInfo& ci,
-    const btCollisionObjectWrapper* body0, const btCollisionObjectWrapper* body1, bool patches)
-    : btActivatingCollisionAlgorithm(ci, body0, body1),
-      manifold_(manifold),
-      own_manifold_(false),
-      patches_(patches),
-      axis_Box_(0, 1, 0) {}
-
-BoxCylinderCollisionAlgorithm::~BoxCylinderCollisionAlgorithm() {
-  if (own_manifold_ && manifold_ != nullptr) m_dispatcher->releaseManifold(manifold_);
+ContactPatch BoxCylinderPair::Patch(const btBoxShape& box, const btTransform& X_WBox,
+                                    const btCylinderShape& cylinder, const btTransform& X_WCyl,
+                                    const BoxCylinderClosest& closest) {
+  const ContactPatch side = BoxCylinderSidePatch(box, X_WBox, cylinder, X_WCyl, closest);
+  if (side.count != 0) return side;
+  return BoxCylinderEdgePatch(box, X_WBox, cylinder, X_WCyl, closest);
 }
 
-void BoxCylinderCollisionAlgorithm::processCollision(const btCollisionObjectWrapper* body0,
-                                                     const btCollisionObjectWrapper* body1,
-                                                     const btDispatcherInfo& info,
-                                                     btManifoldResult* result) {
-  if (manifold_ == nullptr) {
-    manifold_ =
-        m_dispatcher->getNewManifold(body0->getCollisionObject(), body1->getCollisionObject());
-    own_manifold_ = true;
-  }
-  result->setPersistentManifold(manifold_);
-
-  const bool box_is_body0 = body0->getCollisionShape()->getShapeType() == BOX_SHAPE_PROXYTYPE;
-  const btCollisionObjectWrapper* box_wrap = box_is_body0 ? body0 : body1;
-  const btCollisionObjectWrapper* cyl_wrap = box_is_body0 ? body1 : body0;
-  const auto& box = *static_cast<const btBoxShape*>(box_wrap->getCollisionShape());
-  const auto& cylinder = *static_cast<const btCylinderShape*>(cyl_wrap->getCollisionShape());
-  const btTransform& X_WBox = box_wrap->getWorldTransform();
-  const btTransform& X_WCyl = cyl_wrap->getWorldTransform();
-  if (!have_axis_) {
-    // The first search direction: from the box's centre to the cylinder's.
-    axis_Box_ = X_WBox.invXform(X_WCyl.getOrigin());
-    if (axis_Box_.fuzzyZero()) axis_Box_ = btVector3(0, 1, 0);
-    have_axis_ = true;
-  }
-  const double max_distance =
-      manifold_->getContactBreakingThreshold() + result->m_closestPointDistanceThreshold;
-  const BoxCylinderClosest closest =
-      BoxCylinderDistance(box, X_WBox, cylinder, X_WCyl, max_distance, &axis_Box_);
-  switch (closest.status) {
-    case BoxCylinderClosest::Status::kBeyond:
-      break;
-    case BoxCylinderClosest::Status::kOverlap:
-      BulletConvexFallback(manifold_, body0, body1, info, result);
-      break;
-    case BoxCylinderClosest::Status::kContact: {
-      BoxCylinderPatch patch;
-      if (patches_) {
-        patch = BoxCylinderSidePatch(box, X_WBox, cylinder, X_WCyl, closest);
-        if (patch.count == 0) patch = BoxCylinderEdgePatch(box, X_WBox, cylinder, X_WCyl, closest);
-      }
-      if (patch.count == 2 && ReplaceWithPatch(manifold_, patch, box_is_body0, result)) {
-        // the manifold holds the patch
-      } else {
-        AddFirstToSecondContact({closest.normal_W, closest.on_box_W, closest.distance},
-                                box_is_body0, result);
-      }
-      break;
-    }
-  }
-  if (own_manifold_) result->refreshContactPoints();
-}
-
-btScalar BoxCylinderCollisionAlgorithm::calculateTimeOfImpact(btCollisionObject*,
-                                                              btCollisionObject*,
-                                                              const btDispatcherInfo&,
-                                                              btManifoldResult*) {
-  return btScalar(1);  // no continuous collision detection in graspd's worlds
-}
-
-void BoxCylinderCollisionAlgorithm::getAllContactManifolds(btManifoldArray& manifolds) {
-  if (manifold_ != nullptr && own_manifold_) manifolds.push_back(manifold_);
-}
-
-btCollisionAlgorithm* BoxCylinderCollisionAlgorithm::CreateFunc::CreateCollisionAlgorithm(
-    btCollisionAlgorithmConstructionInfo& ci, const btCollisionObjectWrapper* body0,
-    const btCollisionObjectWrapper* body1) {
-  return NewPooledAlgorithm<BoxCylinderCollisionAlgorithm>(ci, ci.m_manifold, ci, body0, body1,
-                                                           patches);
-}
-
-void BoxCylinderCollisionAlgorithm::Register(btCollisionDispatcher* dispatcher,
-                                             CreateFunc* create) {
-  dispatcher->registerCollisionCreateFunc(BOX_SHAPE_PROXYTYPE, CYLINDER_SHAPE_PROXYTYPE, create);
-  dispatcher->registerCollisionCreateFunc(CYLINDER_SHAPE_PROXYTYPE, BOX_SHAPE_PROXYTYPE, create);
-}
+template class NarrowPhaseAlgorithm<BoxCylinderPair>;
 
 }  // namespace graspd::sim::detail

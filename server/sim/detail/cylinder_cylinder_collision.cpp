@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "server/sim/detail/convex_gjk.h"
+#include "server/sim/detail/line_patch.h"
 
 namespace graspd::sim::detail {
 namespace {
@@ -16,11 +17,13 @@ using gjk::GjkRun;
 using gjk::kInterior;
 using gjk::kTouchingCores;
 using gjk::MakeCylinderCore;
+using line_patch::CoreFace;
+using line_patch::FaceAlong;
+using line_patch::Generator;
+using line_patch::GeneratorNearest;
+using line_patch::kFlatCosine;
+using line_patch::LineOnFace;
 
-// The closest points' normal must be this close to the cap's (cosine; 20 mrad) for a line
-// patch: on the cap's interior it is the cap's normal exactly; past its rim it turns away (the
-// patch's own check below then decides). As for a box face (box_cylinder_collision.cpp).
-constexpr double kCapCosine = 0.9998;
 // GJK on a cylinder's rim (the palm's, tilted a little against the object's side: the usual
 // case) converges only linearly; stopping at 10 nm rather than convex_gjk.h's 0.1 nm cuts
 // the pair's cost by a fifth in the cylinder lift (7.3M to 5.9M instructions a trial, 15.5
@@ -28,15 +31,6 @@ constexpr double kCapCosine = 0.9998;
 // penetration the solver leaves; it bounds the normal's error on the rim to about
 // sqrt(2 * 10 nm / 44.5 mm) = 0.7 mrad.
 constexpr double kTolerance = 1e-8;
-
-// The side's axis must be at least this far from the cap's normal (|cosine| at most): a
-// steeper cylinder touches the cap with its rim, which the closest point describes.
-constexpr double kMaxAxisCosine = 0.5;
-// A clipped contact line shorter than this (m) is a point.
-constexpr double kMinPatchLength = 1e-4;
-// The patch's nearest end must reproduce the closest distance to this (m), or the closest
-// points are not where the patch assumes (e.g. on the cap's rim).
-constexpr double kPatchConsistency = 1e-6;
 
 // The closest points of two segments c_a + u_a s (|s| <= h_a) and c_b + u_b t (|t| <= h_b),
 // u_a and u_b unit (Ericson, Real-Time Collision Detection 5.1.9, centred).
@@ -67,25 +61,18 @@ SegmentParameters ClosestOfSegments(const btVector3& c_a, const btVector3& u_a, 
 // or `other` stands too steep on the cap. Both in one frame; f is the cap's axis or its
 // opposite.
 struct ClippedGenerator {
-  btVector3 base;  // on the generator, at the other's mid-length
-  btVector3 axis;  // the other's axis
+  Generator line;
   double t0 = 0, t1 = 0;
 };
 bool ClipGeneratorToCap(const CylinderCore& cap, const btVector3& f, const CylinderCore& other,
                         ClippedGenerator* g) {
-  g->axis = other.Axis();
-  const double axis_cos = g->axis.dot(f);
-  if (std::abs(axis_cos) > kMaxAxisCosine) return false;
-  // In every cross-section of `other` the point farthest along -f: each of the generator's
-  // points has its exact gap to the cap's plane.
-  const btVector3 towards_cap = (-f + g->axis * axis_cos).normalized();
-  g->base = other.t + towards_cap * other.radius;
+  if (!GeneratorNearest(other, f, &g->line)) return false;
   // |radial(base + t axis)| <= radius: a quadratic in t (the radial part of the axis has
-  // length^2 >= 1 - kMaxAxisCosine^2).
+  // length^2 >= 1 - line_patch::kMaxAxisCosine^2).
   const btVector3 u = cap.Axis();
-  const btVector3 base = g->base - cap.t;
+  const btVector3 base = g->line.base - cap.t;
   const btVector3 base_radial = base - u * base.dot(u);
-  const btVector3 axis_radial = g->axis - u * g->axis.dot(u);
+  const btVector3 axis_radial = g->line.axis - u * g->line.axis.dot(u);
   const double qa = axis_radial.length2();
   const double qb = base_radial.dot(axis_radial);
   const double qc = base_radial.length2() - cap.radius * cap.radius;
@@ -132,7 +119,7 @@ CylinderCylinderClosest CylinderCylinderDistance(const btCylinderShape& a, const
     out.status = Status::kContact;
     out.route = route;
     out.normal_W = X_WA.getBasis() * n_A;
-    out.on_a_W = X_WA(on_core + n_A * a.getMargin());
+    out.on_first_W = X_WA(on_core + n_A * a.getMargin());
     return out;
   };
   const auto beyond = [&](const btVector3& v) {
@@ -151,15 +138,15 @@ CylinderCylinderClosest CylinderCylinderDistance(const btCylinderShape& a, const
                           double* core, btVector3* f_out, btVector3* on_other) {
     const btVector3 u = cap.Axis();
     const double cosine = axis_A->dot(u) / axis_length;
-    if (std::abs(cosine) < kCapCosine) return false;
+    if (std::abs(cosine) < kFlatCosine) return false;  // as for a patch (line_patch.h)
     // A's cap faces B along the axis (+), B's faces A against it (-).
     const btVector3 f = (cosine > 0) == cap_is_a ? u : -u;
     const double lowest = f.dot(other.Support(-f));
     btVector3 q = other.Support(-f);
     ClippedGenerator g;
     if (ClipGeneratorToCap(cap, f, other, &g)) {
-      const btVector3 q0 = g.base + g.axis * g.t0;
-      const btVector3 q1 = g.base + g.axis * g.t1;
+      const btVector3 q0 = g.line.base + g.line.axis * g.t0;
+      const btVector3 q1 = g.line.base + g.line.axis * g.t1;
       // The lower end; on a level generator (both as low) its middle, inside the disc.
       const double dh = f.dot(q1) - f.dot(q0);
       q = std::abs(dh) <= kTolerance ? (q0 + q1) * 0.5 : (dh > 0 ? q0 : q1);
@@ -250,126 +237,27 @@ ContactPatch CylinderCapOnSidePatch(const btCylinderShape& a, const btTransform&
   ContactPatch patch;
   if (closest.status != CylinderCylinderClosest::Status::kContact) return patch;
   const CylinderCore ca = MakeCylinderCore(X_WA, a, X_WA);
-  const int up = ca.up;
   const btVector3 n_A = closest.normal_W * X_WA.getBasis();  // R^T n_W
-  if (std::abs(n_A[up]) < kCapCosine) return patch;
-  const double sign = n_A[up] < 0 ? -1.0 : 1.0;
-  btVector3 f(0, 0, 0);
-  f[up] = sign;  // the cap's outward normal
+  CoreFace cap;
+  if (!FaceAlong(n_A, ca.up, ca.half_height, &cap)) return patch;
   const CylinderCore cb = MakeCylinderCore(X_WA, b, X_WB);
   ClippedGenerator g;
-  if (!ClipGeneratorToCap(ca, f, cb, &g)) return patch;
-  const double t0 = g.t0;
-  const double t1 = g.t1;
-  if (t1 - t0 < kMinPatchLength) return patch;
-  const double margins = a.getMargin() + b.getMargin();
-  double nearest = 0;
-  for (int end = 0; end < 2; ++end) {
-    const btVector3 q = g.base + g.axis * (end == 0 ? t0 : t1);
-    btVector3 on_cap = q;
-    on_cap[up] = sign * ca.half_height;
-    ContactPatchPoint& p = patch.points[static_cast<std::size_t>(end)];
-    p.normal_W = X_WA.getBasis() * f;
-    p.distance = sign * q[up] - ca.half_height - margins;
-    p.on_first_W = X_WA(on_cap + f * a.getMargin());
-    nearest = end == 0 ? p.distance : std::min(nearest, p.distance);
-  }
-  if (std::abs(nearest - closest.distance) > kPatchConsistency) return patch;
-  patch.count = 2;
-  return patch;
+  if (!ClipGeneratorToCap(ca, cap.Normal(), cb, &g)) return patch;
+  return LineOnFace(cap, g.line, g.t0, g.t1, a, X_WA, b, closest.distance);
 }
 
-CylinderCylinderCollisionAlgorithm::CylinderCylinderCollisionAlgorithm(
-    btPersistentManifold* manifold, const btCollisionAlgorithmConstructionInfo& ci,
-    const btCollisionObjectWrapper* body0, const btCollisionObjectWrapper* body1, bool patches)
-    : btActivatingCollisionAlgorithm(ci, body0, body1),
-      manifold_(manifold),
-      own_manifold_(false),
-      patches_(patches),
-      axis_A_(0, 1, 0) {}
-
-CylinderCylinderCollisionAlgorithm::~CylinderCylinderCollisionAlgorithm() {
-  if (own_manifold_ && manifold_ != nullptr) m_dispatcher->releaseManifold(manifold_);
+ContactPatch CylinderCylinderPair::Patch(const btCylinderShape& a, const btTransform& X_WA,
+                                         const btCylinderShape& b, const btTransform& X_WB,
+                                         const CylinderCylinderClosest& closest) {
+  const ContactPatch a_on_b = CylinderCapOnSidePatch(a, X_WA, b, X_WB, closest);
+  if (a_on_b.count != 0) return a_on_b;
+  // B's cap on A's side: the same with B first.
+  CylinderCylinderClosest from_b = closest;
+  from_b.normal_W = -closest.normal_W;
+  from_b.on_first_W = closest.on_first_W + closest.normal_W * closest.distance;
+  return Reversed(CylinderCapOnSidePatch(b, X_WB, a, X_WA, from_b));
 }
 
-void CylinderCylinderCollisionAlgorithm::processCollision(const btCollisionObjectWrapper* body0,
-                                                          const btCollisionObjectWrapper* body1,
-                                                          const btDispatcherInfo& info,
-                                                          btManifoldResult* result) {
-  if (manifold_ == nullptr) {
-    manifold_ =
-        m_dispatcher->getNewManifold(body0->getCollisionObject(), body1->getCollisionObject());
-    own_manifold_ = true;
-  }
-  result->setPersistentManifold(manifold_);
-
-  // A is body0, B body1.
-  const auto& a = *static_cast<const btCylinderShape*>(body0->getCollisionShape());
-  const auto& b = *static_cast<const btCylinderShape*>(body1->getCollisionShape());
-  const btTransform& X_WA = body0->getWorldTransform();
-  const btTransform& X_WB = body1->getWorldTransform();
-  if (!have_axis_) {
-    // The first search direction: from A's centre to B's.
-    axis_A_ = X_WA.invXform(X_WB.getOrigin());
-    if (axis_A_.fuzzyZero()) axis_A_ = btVector3(0, 1, 0);
-    have_axis_ = true;
-  }
-  const double max_distance =
-      manifold_->getContactBreakingThreshold() + result->m_closestPointDistanceThreshold;
-  const CylinderCylinderClosest closest =
-      CylinderCylinderDistance(a, X_WA, b, X_WB, max_distance, &axis_A_);
-  switch (closest.status) {
-    case CylinderCylinderClosest::Status::kBeyond:
-      break;
-    case CylinderCylinderClosest::Status::kOverlap:
-      BulletConvexFallback(manifold_, body0, body1, info, result);
-      break;
-    case CylinderCylinderClosest::Status::kContact: {
-      ContactPatch patch;
-      if (patches_) {
-        patch = CylinderCapOnSidePatch(a, X_WA, b, X_WB, closest);
-        if (patch.count == 0) {
-          // B's cap on A's side: the same with B first.
-          CylinderCylinderClosest from_b = closest;
-          from_b.normal_W = -closest.normal_W;
-          from_b.on_a_W = closest.on_a_W + closest.normal_W * closest.distance;
-          patch = Reversed(CylinderCapOnSidePatch(b, X_WB, a, X_WA, from_b));
-        }
-      }
-      if (patch.count == 2 && ReplaceWithPatch(manifold_, patch, /*first_is_body0=*/true, result)) {
-        // the manifold holds the patch
-      } else {
-        AddFirstToSecondContact({closest.normal_W, closest.on_a_W, closest.distance},
-                                /*first_is_body0=*/true, result);
-      }
-      break;
-    }
-  }
-  if (own_manifold_) result->refreshContactPoints();
-}
-
-btScalar CylinderCylinderCollisionAlgorithm::calculateTimeOfImpact(btCollisionObject*,
-                                                                   btCollisionObject*,
-                                                                   const btDispatcherInfo&,
-                                                                   btManifoldResult*) {
-  return btScalar(1);  // no continuous collision detection in graspd's worlds
-}
-
-void CylinderCylinderCollisionAlgorithm::getAllContactManifolds(btManifoldArray& manifolds) {
-  if (manifold_ != nullptr && own_manifold_) manifolds.push_back(manifold_);
-}
-
-btCollisionAlgorithm* CylinderCylinderCollisionAlgorithm::CreateFunc::CreateCollisionAlgorithm(
-    btCollisionAlgorithmConstructionInfo& ci, const btCollisionObjectWrapper* body0,
-    const btCollisionObjectWrapper* body1) {
-  return NewPooledAlgorithm<CylinderCylinderCollisionAlgorithm>(ci, ci.m_manifold, ci, body0, body1,
-                                                                patches);
-}
-
-void CylinderCylinderCollisionAlgorithm::Register(btCollisionDispatcher* dispatcher,
-                                                  CreateFunc* create) {
-  dispatcher->registerCollisionCreateFunc(CYLINDER_SHAPE_PROXYTYPE, CYLINDER_SHAPE_PROXYTYPE,
-                                          create);
-}
+template class NarrowPhaseAlgorithm<CylinderCylinderPair>;
 
 }  // namespace graspd::sim::detail

@@ -29,26 +29,17 @@
 #pragma once
 
 #include "server/sim/detail/bullet.h"
+#include "server/sim/detail/narrow_phase_algorithm.h"
 #include "server/sim/detail/narrow_phase_manifold.h"
 
 namespace graspd::sim::detail {
 
-// The closest points of two cylinders A and B with their margins, as Bullet's convex-convex
-// algorithm reports them (the surfaces are the cores grown by the margins).
-struct CylinderCylinderClosest {
-  enum class Status {
-    kContact,  // the fields below hold
-    kBeyond,   // the surfaces are farther apart than max_distance (fields unset)
-    kOverlap,  // the cores overlap or the run degenerated: ask Bullet's GJK + EPA
-  };
+// The closest points of two cylinders A (the first shape) and B: normal_W from A towards B,
+// on_first_W on A's surface; and which route answered.
+struct CylinderCylinderClosest : NarrowPhaseClosest {
   // Which route answered (kContact): the tests check each, the profile counts them.
   enum class Route { kNone, kCapOfA, kCapOfB, kSides, kSideOfB, kSideOfA, kGeneral };
-  Status status = Status::kOverlap;
   Route route = Route::kNone;
-  btVector3 normal_W;   // unit, from A towards B
-  btVector3 on_a_W;     // on A's surface (margin included)
-  double distance = 0;  // between the surfaces; < 0 when they overlap within the margins
-  int iterations = 0;   // GJK support queries
 };
 
 // The distance of the margin-free cores (see above), the margins then taken off as Bullet
@@ -67,41 +58,25 @@ ContactPatch CylinderCapOnSidePatch(const btCylinderShape& a, const btTransform&
                                     const btCylinderShape& b, const btTransform& X_WB,
                                     const CylinderCylinderClosest& closest);
 
-// The collision algorithm the dispatcher creates for (cylinder, cylinder).
-class CylinderCylinderCollisionAlgorithm : public btActivatingCollisionAlgorithm {
- public:
-  CylinderCylinderCollisionAlgorithm(btPersistentManifold* manifold,
-                                     const btCollisionAlgorithmConstructionInfo& ci,
-                                     const btCollisionObjectWrapper* body0,
-                                     const btCollisionObjectWrapper* body1, bool patches);
-  ~CylinderCylinderCollisionAlgorithm() override;
-
-  void processCollision(const btCollisionObjectWrapper* body0,
-                        const btCollisionObjectWrapper* body1, const btDispatcherInfo& info,
-                        btManifoldResult* result) override;
-  btScalar calculateTimeOfImpact(btCollisionObject* body0, btCollisionObject* body1,
-                                 const btDispatcherInfo& info, btManifoldResult* result) override;
-  void getAllContactManifolds(btManifoldArray& manifolds) override;
-
-  // Register on a dispatcher; must outlive every algorithm it creates. Patches as for
-  // BoxCylinderCollisionAlgorithm::CreateFunc: a cap on a side (either way round) is replaced
-  // by its two ends each call, so that the palm resists the object turning as a line does;
-  // without them one exact point per call is added and the manifold accumulates.
-  struct CreateFunc : public btCollisionAlgorithmCreateFunc {
-    explicit CreateFunc(bool with_patches = false) : patches(with_patches) {}
-    btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& ci,
-                                                   const btCollisionObjectWrapper* body0,
-                                                   const btCollisionObjectWrapper* body1) override;
-    bool patches;
-  };
-  static void Register(btCollisionDispatcher* dispatcher, CreateFunc* create);
-
- private:
-  btPersistentManifold* manifold_;
-  bool own_manifold_;
-  bool patches_;
-  bool have_axis_ = false;
-  btVector3 axis_A_;  // the last separating axis, in body0's frame (moves with it)
+// The cylinder/cylinder pair for NarrowPhaseAlgorithm: the distance above, and as its line
+// patch A's cap on B's side or else B's cap on A's side.
+struct CylinderCylinderPair {
+  using First = btCylinderShape;
+  using Second = btCylinderShape;
+  using Closest = CylinderCylinderClosest;
+  static constexpr int kFirstType = CYLINDER_SHAPE_PROXYTYPE;
+  static constexpr int kSecondType = CYLINDER_SHAPE_PROXYTYPE;
+  static constexpr auto& Distance = CylinderCylinderDistance;
+  static ContactPatch Patch(const btCylinderShape& a, const btTransform& X_WA,
+                            const btCylinderShape& b, const btTransform& X_WB,
+                            const Closest& closest);
 };
+
+// The collision algorithm the dispatcher creates for (cylinder, cylinder). Patches (see
+// NarrowPhaseAlgorithm::CreateFunc): a cap on a side (either way round) is replaced by its two
+// ends each call, so that the palm resists the object turning as a line does.
+using CylinderCylinderCollisionAlgorithm = NarrowPhaseAlgorithm<CylinderCylinderPair>;
+// Compiled once, in cylinder_cylinder_collision.cpp.
+extern template class NarrowPhaseAlgorithm<CylinderCylinderPair>;
 
 }  // namespace graspd::sim::detail
