@@ -94,7 +94,7 @@ ResultStore::ResultStore(const std::string& path, bool create) : db_(path, creat
       throw SqliteError(Cat(path, ": cannot switch the database to WAL mode"));
     }
   }
-  db_.Execute("PRAGMA synchronous=NORMAL; PRAGMA foreign_keys=ON; PRAGMA busy_timeout=10000;");
+  db_.Execute("PRAGMA synchronous=NORMAL; PRAGMA foreign_keys=ON;");  // busy timeout: sqlite.h
   CreateSchema();
 }
 

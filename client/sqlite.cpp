@@ -16,6 +16,10 @@ SqliteDatabase::SqliteDatabase(const std::string& path, bool create) : path_(pat
     throw SqliteError(Cat("cannot open database '", path, "': ", message));
   }
   sqlite3_extended_result_codes(db_, 1);
+  // Several processes share a results database (a campaign writing, an export or a progress
+  // watcher reading): a statement that meets another's lock waits for it instead of failing
+  // with "database is locked", from the very first statement (switching to WAL included).
+  sqlite3_busy_timeout(db_, kBusyTimeout_ms);
 }
 
 SqliteDatabase::~SqliteDatabase() {

@@ -20,6 +20,10 @@ class SqliteError : public std::runtime_error {
 
 class SqliteDatabase {
  public:
+  // How long a statement waits for another connection's lock before it fails (ms); set on
+  // every connection as it opens.
+  static constexpr int kBusyTimeout_ms = 10000;
+
   // @throws SqliteError if the file cannot be opened (or, with create false, does not exist).
   SqliteDatabase(const std::string& path, bool create);
   ~SqliteDatabase();

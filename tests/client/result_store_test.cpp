@@ -6,6 +6,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
+#include <thread>
+
 #include "client/exit_codes.h"
 #include "tests/client/test_support.h"
 
@@ -75,6 +78,31 @@ TEST(ResultStore, CreatesTheSchemaInWalMode) {
   SqliteStatement mode(raw, "PRAGMA journal_mode");
   ASSERT_TRUE(mode.Step());
   EXPECT_EQ(mode.Text(0), "wal");
+}
+
+// Opening the store while another connection is reading the file (a progress watcher, an
+// export) waits for it instead of failing: switching a fresh file to WAL needs it alone for a
+// moment. The reader's statement, stopped after its first row, holds its read lock for 300 ms.
+TEST(ResultStore, OpensWhileAnotherConnectionReads) {
+  TempDir dir;
+  const std::string path = dir.File("r.sqlite");
+  SqliteDatabase reader(path, /*create=*/true);
+  reader.Execute("CREATE TABLE watched(x); INSERT INTO watched VALUES (1), (2);");
+  auto reading = std::make_unique<SqliteStatement>(reader, "SELECT x FROM watched");
+  ASSERT_TRUE(reading->Step());
+  std::thread release([&reading] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    reading.reset();  // finalized: the read lock goes
+  });
+  std::unique_ptr<ResultStore> store;
+  std::string error;
+  try {
+    store = ResultStore::Open(path);
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  release.join();
+  EXPECT_TRUE(store != nullptr) << error;
 }
 
 // Recording an item twice counts it once: the second write is refused and changes nothing.
