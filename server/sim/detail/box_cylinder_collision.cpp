@@ -15,8 +15,6 @@ using gjk::Combine;
 using gjk::CylinderCore;
 using gjk::Gjk;
 using gjk::GjkRun;
-using gjk::kInterior;
-using gjk::kTouchingCores;
 using gjk::MakeCylinderCore;
 using line_patch::CoreFace;
 using line_patch::FaceAlong;
@@ -60,7 +58,6 @@ BoxCylinderClosest BoxCylinderDistance(const btBoxShape& box, const btTransform&
   // exactly in a few iterations. When the segment's closest point is inside it (not an end),
   // the cylinder's side is nearest and the distance is the segment's less the radius, exactly.
   // (Only near the rim or a cap does the curved GJK below run.)
-  const btVector3 axis = cyl.Axis();
   const auto box_support = [&](const btVector3& d) { return BoxSupport(e, d); };
   const GjkRun side = Gjk([&](const btVector3& d) { return cyl.AxisSupport(d); }, box_support,
                           *axis_Box, max_core + cyl.radius);
@@ -72,10 +69,8 @@ BoxCylinderClosest BoxCylinderDistance(const btBoxShape& box, const btTransform&
     return out;
   }
   if (side.status == GjkRun::kContact) {
-    const btVector3 on_axis = Combine(side.s, side.s.a);
-    const double axial = (on_axis - cyl.t).dot(axis);
     const double to_axis = std::sqrt(side.vv);
-    if (std::abs(axial) < cyl.half_height - kInterior && to_axis > cyl.radius + kTouchingCores) {
+    if (cyl.SideIsNearest(Combine(side.s, side.s.a), to_axis)) {
       return finish(side.v / to_axis, Combine(side.s, side.s.b), to_axis - cyl.radius);
     }
   }

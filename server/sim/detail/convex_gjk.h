@@ -73,6 +73,15 @@ struct CylinderCore {
     const btVector3 axis = Axis();
     return t + axis * (d_F.dot(axis) < 0 ? -half_height : half_height);
   }
+  // Whether the side is what another convex core (apart from this one) is nearest to, given
+  // that core's closest point on the axis segment, on_axis_F, and its distance from it: the
+  // point lies strictly inside the segment (not at an end, where a rim or cap is nearer), and
+  // the other core lies outside this one's radius. Then that core's distance to this one is
+  // exactly to_axis - radius, along the same normal.
+  bool SideIsNearest(const btVector3& on_axis_F, double to_axis) const {
+    return std::abs((on_axis_F - t).dot(Axis())) < half_height - kInterior &&
+           to_axis > radius + kTouchingCores;
+  }
 };
 
 inline CylinderCore MakeCylinderCore(const btTransform& X_WF, const btCylinderShape& cylinder,

@@ -141,8 +141,8 @@ CylinderCylinderClosest CylinderCylinderDistance(const btCylinderShape& a, const
     if (std::abs(cosine) < kFlatCosine) return false;  // as for a patch (line_patch.h)
     // A's cap faces B along the axis (+), B's faces A against it (-).
     const btVector3 f = (cosine > 0) == cap_is_a ? u : -u;
-    const double lowest = f.dot(other.Support(-f));
     btVector3 q = other.Support(-f);
+    const double lowest = f.dot(q);
     ClippedGenerator g;
     if (ClipGeneratorToCap(cap, f, other, &g)) {
       const btVector3 q0 = g.line.base + g.line.axis * g.t0;
@@ -198,9 +198,8 @@ CylinderCylinderClosest CylinderCylinderDistance(const btCylinderShape& a, const
   out.iterations = side_b.iterations;
   if (side_b.status == GjkRun::kBeyond) return beyond(side_b.v);
   if (side_b.status == GjkRun::kContact) {
-    const double axial = (Combine(side_b.s, side_b.s.a) - cb.t).dot(ub);
     const double to_axis = std::sqrt(side_b.vv);
-    if (std::abs(axial) < cb.half_height - kInterior && to_axis > cb.radius + kTouchingCores) {
+    if (cb.SideIsNearest(Combine(side_b.s, side_b.s.a), to_axis)) {
       return finish(Route::kSideOfB, side_b.v / to_axis, Combine(side_b.s, side_b.s.b),
                     to_axis - cb.radius);
     }
@@ -214,9 +213,8 @@ CylinderCylinderClosest CylinderCylinderDistance(const btCylinderShape& a, const
   if (side_a.status == GjkRun::kBeyond) return beyond(side_a.v);
   if (side_a.status == GjkRun::kContact) {
     const btVector3 on_axis = Combine(side_a.s, side_a.s.b);
-    const double axial = (on_axis - ca.t).dot(ua);
     const double to_axis = std::sqrt(side_a.vv);
-    if (std::abs(axial) < ca.half_height - kInterior && to_axis > ca.radius + kTouchingCores) {
+    if (ca.SideIsNearest(on_axis, to_axis)) {
       const btVector3 n = side_a.v / to_axis;
       return finish(Route::kSideOfA, n, on_axis + n * ca.radius, to_axis - ca.radius);
     }
