@@ -131,10 +131,9 @@ absl::StatusOr<Image> Segment(const Image& image, const SegmentationOptions& opt
   detail::CoverageMap coverage;
   detail::ComputeCoverage(image, options, {0, 0, image.width, image.height}, coverage);
   Image mask = MakeImage(image.width, image.height, 1);
-  for (int y = 0; y < image.height; ++y) {
-    for (int x = 0; x < image.width; ++x) {  // in [0, 255]
-      mask.data[mask.index(x, y)] = static_cast<std::uint8_t>(coverage.at(x, y) * 255.0f + 0.5f);
-    }
+  // The rectangle is the whole image: the stored values are its pixels in order.
+  for (std::size_t i = 0; i < mask.data.size(); ++i) {
+    mask.data[i] = static_cast<std::uint8_t>(coverage.values[i] * 255.0f + 0.5f);  // in [0, 255]
   }
   return mask;
 }
