@@ -9,6 +9,7 @@
 
 #include "server/common/strings.h"
 #include "server/geometry/mesh_simplify.h"
+#include "server/geometry/sphere_directions.h"
 #include "server/vision/detail/contour.h"
 #include "server/vision/detail/contour_fit.h"
 #include "server/vision/detail/contour_views.h"
@@ -19,12 +20,11 @@ namespace graspd::vision {
 namespace {
 
 constexpr double kRoiMargin_px = 4.0;
-constexpr double kMinInViewFraction = 0.3;  // of contour samples, else kOutOfView
-constexpr int kMinMatches = 12;             // both cameras, for a 6-DoF fit
-constexpr double kInlierHubers = 3.0;       // residuals within this many huber_px are inliers
-constexpr double kGoldenAngle = 2.399963229728653;  // pi (3 - sqrt 5), for the axis spiral
-constexpr int kExtremeDirections = 512;             // for the ROI's extreme vertices
-constexpr int kMaxContourViewDirections = 20000;    // 1.5 degrees apart
+constexpr double kMinInViewFraction = 0.3;        // of contour samples, else kOutOfView
+constexpr int kMinMatches = 12;                   // both cameras, for a 6-DoF fit
+constexpr double kInlierHubers = 3.0;             // residuals within this many huber_px are inliers
+constexpr int kExtremeDirections = 512;           // for the ROI's extreme vertices
+constexpr int kMaxContourViewDirections = 20000;  // 1.5 degrees apart
 
 // Result of one refinement.
 struct Fit {
@@ -43,9 +43,7 @@ std::vector<Eigen::Vector3d> ExtremeVertices(const std::vector<Eigen::Vector3d>&
                                              int directions) {
   std::vector<std::size_t> chosen;
   for (int k = 0; k < directions && !vertices.empty(); ++k) {
-    const double z = 1.0 - (2.0 * k + 1.0) / directions;
-    const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
-    const Eigen::Vector3d d(r * std::cos(kGoldenAngle * k), r * std::sin(kGoldenAngle * k), z);
+    const Eigen::Vector3d d = geometry::FibonacciDirection(k, directions);
     std::size_t best = 0;
     double best_value = d.dot(vertices[0]);
     for (std::size_t i = 1; i < vertices.size(); ++i) {
@@ -455,10 +453,7 @@ std::vector<Eigen::Matrix3d> OrientationHypotheses(ObjectSymmetry symmetry, int 
   const int n_turns = symmetry == ObjectSymmetry::kAxialZ ? 1 : turns;
   if (symmetry == ObjectSymmetry::kAxialZ) directions *= turns;
   for (int k = 0; k < directions; ++k) {
-    const double z = 1.0 - (2.0 * k + 1.0) / directions;
-    const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
-    const double phi = kGoldenAngle * k;
-    const Eigen::Vector3d axis(r * std::cos(phi), r * std::sin(phi), z);
+    const Eigen::Vector3d axis = geometry::FibonacciDirection(k, directions);
     const Eigen::Matrix3d R0 =
         Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis).toRotationMatrix();
     for (int t = 0; t < n_turns; ++t) {

@@ -6,10 +6,10 @@
 #include <algorithm>
 #include <cmath>
 #include <mutex>
-#include <numbers>
 #include <stdexcept>
 
 #include "server/common/strings.h"
+#include "server/geometry/sphere_directions.h"
 
 namespace graspd::sim::detail {
 namespace {
@@ -23,21 +23,12 @@ struct Hull {
   }
 };
 
-// Unit directions on a Fibonacci sphere: nearly uniform, and the same every time.
-Eigen::Vector3d FibonacciDirection(int i, int count) {
-  const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
-  const double z = 1.0 - (2.0 * i + 1.0) / count;
-  const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
-  const double phi = golden * i;
-  return {r * std::cos(phi), r * std::sin(phi), z};
-}
-
 std::vector<Eigen::Vector3d> SupportPoints(const std::vector<Eigen::Vector3d>& hull,
                                            int directions) {
   std::vector<int> chosen;
   chosen.reserve(static_cast<std::size_t>(directions));
   for (int i = 0; i < directions; ++i) {
-    const Eigen::Vector3d d = FibonacciDirection(i, directions);
+    const Eigen::Vector3d d = geometry::FibonacciDirection(i, directions);
     int best = 0;
     double best_dot = -std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < hull.size(); ++k) {

@@ -4,10 +4,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "server/geometry/sphere_directions.h"
+
 namespace graspd::vision::detail {
 namespace {
 
-constexpr double kGoldenAngle = 2.399963229728653;  // pi (3 - sqrt 5)
 constexpr double kViewFocal_px = 1000.0;
 constexpr double kMinViewDistance_m = 0.6;
 constexpr double kViewDistanceRadii = 4.0;
@@ -29,13 +30,9 @@ ContourViews::ContourViews(const ContourMesh& mesh, const Eigen::Vector3d& centr
       points_per_view_(std::max(1, points_per_view)),
       built_(std::make_unique<std::once_flag[]>(static_cast<std::size_t>(std::max(1, directions)))),
       views_(static_cast<std::size_t>(std::max(1, directions))) {
-  // A Fibonacci spiral: nearly even spacing, no poles.
   const int n = std::max(1, directions);
-  for (int k = 0; k < n; ++k) {
-    const double z = 1.0 - (2.0 * k + 1.0) / n;
-    const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
-    directions_.emplace_back(r * std::cos(kGoldenAngle * k), r * std::sin(kGoldenAngle * k), z);
-  }
+  for (int k = 0; k < n; ++k)
+    directions_.push_back(geometry::FibonacciDirection(k, n));
 }
 
 ContourViews::~ContourViews() = default;
