@@ -9,6 +9,7 @@
 #include "server/common/check.h"
 #include "server/common/strings.h"
 #include "server/sim/detail/bullet.h"
+#include "server/sim/detail/contact_materials.h"
 #include "server/sim/detail/hand_rig.h"
 #include "server/sim/detail/narrow_phases.h"
 #include "server/sim/detail/object_shape.h"
@@ -187,10 +188,11 @@ ServoWorld::Impl::Impl(const ServoSetup& s)
   const SimObject& object = *s.object;
   btRigidBody::btRigidBodyConstructionInfo body_info(
       object.mass_kg(), nullptr, object.shape().root(), detail::ToBt(object.inertia_B()));
-  body_info.m_friction = s.settings.object_friction;
+  const detail::ContactMaterial material = detail::ObjectMaterial(s.settings.object_friction);
+  body_info.m_friction = material.friction;
   body_info.m_restitution = 0.0;
   body_info.m_rollingFriction = 0.0;
-  body_info.m_spinningFriction = 0.0;
+  body_info.m_spinningFriction = material.spinning_friction;
   body_info.m_linearDamping = 0.0;
   body_info.m_angularDamping = 0.0;
   body_info.m_startWorldTransform = detail::ToBt(Eigen::Isometry3d(s.X_WO * object.X_OB()));

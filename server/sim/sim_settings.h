@@ -8,22 +8,24 @@
 // - the 35 mm cylinder under shake at mu 0.05, 0.1, 0.5, under lift at 3, 8 and 12 kg, a sphere
 // under shake, a box under gravity6, a capsule under tug - against 1 kHz with 100 iterations as
 // the reference). Measured with graspd's exact box/cylinder and cylinder/cylinder contacts
-// (detail/narrow_phases.h) on the shared development machine (CPU time, quiet but noisy):
+// (detail/narrow_phases.h) and the torsional friction trial.h documents (contact_materials.h)
+// on the shared development machine (CPU time, quiet but noisy):
 //     setting        agree   mean / max |slip - reference|   us per step
-//     240 Hz x 8     8/9       2.5 / 6.2 mm                    39
-//     240 Hz x 12    8/9       2.3 / 9.6 mm                    40      <- default
-//     240 Hz x 20    9/9       1.9 / 9.9 mm                    52
-//     240 Hz x 30    8/9       0.8 / 2.5 mm                    65
-//     1 kHz x 8      9/9       1.9 / 14 mm                     37 (4.2x the steps)
-//     1 kHz x 20     9/9       0.8 / 4.0 mm                    54
+//     240 Hz x 8     8/9       3.9 / 14 mm                     34
+//     240 Hz x 12    8/9       2.3 / 14 mm                     39      <- default
+//     240 Hz x 20    9/9       1.5 / 7.2 mm                    51
+//     240 Hz x 30    8/9       2.3 / 13 mm                     65
+//     1 kHz x 8      9/9       1.7 / 11 mm                     34 (4.2x the steps)
+//     1 kHz x 20     9/9       0.2 / 0.9 mm                    51
 // The 240 Hz disagreements are the borderline case (mu 0.1 under a 5 g shake: the reference
-// slips 10 mm, 240 Hz x 12 holds it within 0.4 mm); on the clear cases 240 Hz x 12 stays
-// within 6 mm of the reference. (Before those contacts, with Bullet's GJK on the curved
+// slips 14 mm, 240 Hz x 12 holds it within 0.4 mm); on the eight clear cases 240 Hz x 12 stays
+// within 3.3 mm of the reference. (Before those contacts, with Bullet's GJK on the curved
 // shapes, the mean errors were 5-6 mm at 240 Hz.) Hence:
 //  * time_step_s = 1/240 s: the coarsest the brief allows, a quarter of the 1 kHz cost; use
 //    1e-3 (with 8 iterations) for borderline grasps.
-//  * solver_iterations = 12: fewer (8) raise the sphere's slip error by half (5.4 against
-//    3.5 mm; the reference slips 0.25 mm) for no measurable time, 20 agree on all nine cases
+//  * solver_iterations = 12: fewer (8) save an eighth of the step but let the box slip under
+//    gravity6 (11 mm; the reference holds it within 0.8 mm) and raise the sphere's slip error
+//    by half (5.4 against 3.5 mm; the reference slips 0.25 mm); 20 agree on all nine cases
 //    for 30 % more time per step. The drives' reflected rotor inertia (hand_articulation.h)
 //    is what makes so few enough: without it the same squeeze needed more than 30.
 //    residual_threshold ends a step's sweeps early once the squared residual is below it
@@ -62,9 +64,9 @@
 //    closes it further when the object gives way. lock_torque_nm = 2: the most torque the
 //    locked worm of a closing finger resists, the finger's rated load (as proximal_torque_nm).
 //    tests/sim/campaign_test.cpp (230 lift trials, three styles and the power grasp) held
-//    136 / 135 / 134 objects with 2 / 5 / 20 N m, and 2-3 trials ended unstable (a link 20 mm
-//    inside a light or wedged object) where the back-drivable drive had none; without
-//    self-locking it held 69 (parallel 0 of 60, three-point 8 of 66). Without it
+//    132 / 131 / 134 objects with 2 / 5 / 20 N m, and 1-2 trials ended unstable (a link 20 mm
+//    inside a light or wedged object; the back-drivable drive had 1); without self-locking it
+//    held 69 (parallel 0 of 60, three-point 7 of 66). Without it
 //    the finger yields at its clutch torque (0.75 N m): a fingertip grasp, which presses
 //    through the distal links and never breaks away, let the object push the fingers open as
 //    soon as the lift loaded it (the three-point and parallel styles dropped almost every

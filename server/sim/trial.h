@@ -16,8 +16,8 @@
 // hand_friction on every hand link, object_friction on the object; Bullet's combined coefficient
 // for the pair is their product (so hand_friction = 1 makes object_friction the Coulomb mu).
 // Torsional friction (soft fingers): a contact also resists spinning about its normal up to
-// mu * torsional_friction_m * f_n (Bullet's spinning friction, the product of
-// torsional_friction_m on the hand and object_friction on the object). Rigid boxes against a
+// mu * torsional_friction_m * f_n (Bullet's spinning friction; detail/contact_materials.h sets
+// the bodies' values so that Bullet's combination gives exactly this). Rigid boxes against a
 // sphere or a cylinder touch at a point or along a line, which alone cannot resist that spin,
 // so a two-finger pinch would let the object pivot about the line between the fingertips; the
 // BH8's pads are not points. Default 3 mm: 2/3 of a ~5 mm pad contact radius (uniform

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "server/common/check.h"
+#include "server/sim/detail/contact_materials.h"
 #include "server/sim/sim_hand.h"
 
 namespace graspd::sim {
@@ -180,10 +181,11 @@ std::unique_ptr<btMultiBodyLinkCollider> AttachHandCollider(
     HandLink link, double friction, double torsional_friction_m, int group, int mask) {
   auto collider = std::make_unique<btMultiBodyLinkCollider>(body, index);
   collider->setCollisionShape(shapes.shape(link));
-  collider->setFriction(friction);
+  const ContactMaterial material = HandLinkMaterial(friction, torsional_friction_m);
+  collider->setFriction(material.friction);
   collider->setRestitution(0.0);
   collider->setRollingFriction(0.0);
-  collider->setSpinningFriction(torsional_friction_m);
+  collider->setSpinningFriction(material.spinning_friction);
   collider->setUserIndex(static_cast<int>(link));
   collider->setActivationState(DISABLE_DEACTIVATION);
   world->addCollisionObject(collider.get(), group, mask);

@@ -110,8 +110,8 @@ std::span<const HandLink> FingerChain(int finger);
 
 // A collider for link `index` of `body` (-1: its base) with `link`'s shape from `shapes`, set
 // as that link's collider and added to `world` in (group, mask); its user index is the HandLink.
-// No restitution or rolling friction; spinning friction torsional_friction_m (Bullet multiplies
-// it by the other body's).
+// No restitution or rolling friction; the friction and spinning friction of HandLinkMaterial
+// (contact_materials.h: a contact's torsional limit is then mu * torsional_friction_m * f_n).
 std::unique_ptr<btMultiBodyLinkCollider> AttachHandCollider(
     btMultiBodyDynamicsWorld* world, const HandShapes& shapes, btMultiBody* body, int index,
     HandLink link, double friction, double torsional_friction_m, int group, int mask);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "server/sim/detail/contact_materials.h"
 #include "server/sim/detail/object_shape.h"
 
 namespace graspd::sim::detail {
@@ -53,10 +54,11 @@ TrialWorld::TrialWorld(const TrialRequest& r, const hand::HandState& initial,
   const SimObject& object = *r.object;
   btRigidBody::btRigidBodyConstructionInfo body_info(
       object.mass_kg(), nullptr, object.shape().root(), ToBt(object.inertia_B()));
-  body_info.m_friction = r.object_friction;
+  const ContactMaterial material = ObjectMaterial(r.object_friction);
+  body_info.m_friction = material.friction;
   body_info.m_restitution = 0.0;
   body_info.m_rollingFriction = 0.0;
-  body_info.m_spinningFriction = r.object_friction;  // times the hand's torsional_friction_m
+  body_info.m_spinningFriction = material.spinning_friction;  // the hand's pads twist (trial.h)
   body_info.m_linearDamping = 0.0;
   body_info.m_angularDamping = 0.0;
   body_info.m_startWorldTransform = ToBt(Eigen::Isometry3d(X_WO * object.X_OB()));
