@@ -88,6 +88,7 @@ class ServoWorld::Impl {
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders_;
   std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints_;
   btMultiBodyJointMotor* spread_motor_ = nullptr;
+  detail::CrossBodyGear spread_mirror_;
   std::array<btMultiBodyJointMotor*, 3> finger_motor_{};
   std::array<double, 3> last_speed_{};
   std::unique_ptr<btRigidBody> object_;
@@ -159,6 +160,7 @@ ServoWorld::Impl::Impl(const ServoSetup& s)
   spread_motor_ = Add(std::move(spread.motor));
   for (auto& constraint : spread.constraints)
     Add(std::move(constraint));
+  spread_mirror_ = spread.mirror;  // one body: its correction is 0, kept for uniformity
   // No TorqueSwitch here: the coupled finger is driven with the motor's full proximal torque
   // (trial.h's rig passes at most torque_switch_nm to J2 and then breaks away, which gives the
   // distal link distal_torque_nm more; a servo without breakaway needs the motor's torque).
@@ -243,6 +245,7 @@ void ServoWorld::Impl::Drive(const ServoCommand& c) {
 }
 
 void ServoWorld::Impl::PhysicsStep() {
+  spread_mirror_.BeforeStep();
   world_->stepSimulation(h_, 0, h_);
   ++steps_;
   time_ += h_;

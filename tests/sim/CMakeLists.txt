@@ -10,6 +10,7 @@ graspd_test(sim_cylinder_cylinder_collision_test SOURCES cylinder_cylinder_colli
             DEPS graspd_sim PkgConfig::BULLET)
 graspd_test(sim_contact_materials_test SOURCES contact_materials_test.cpp
             DEPS graspd_sim PkgConfig::BULLET)
+graspd_test(sim_spread_mirror_test SOURCES spread_mirror_test.cpp DEPS graspd_sim PkgConfig::BULLET)
 graspd_test(sim_articulation_test SOURCES hand_articulation_test.cpp DEPS graspd_sim)
 graspd_test(sim_object_test SOURCES sim_object_test.cpp DEPS graspd_sim LABELS dataset)
 graspd_test(sim_campaign_test SOURCES campaign_test.cpp DEPS graspd_sim graspd_plugin

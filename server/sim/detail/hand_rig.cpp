@@ -55,6 +55,7 @@ SpreadDrive MakeSpreadDrive(BodyJoint f1_knuckle, BodyJoint f2_knuckle, double i
   mirror->setGearRatio(-1.0);  // q_F2 - q_F1 = 0
   mirror->setErp(coupling_erp);
   mirror->setMaxAppliedImpulse(hold_impulse);
+  drive.mirror = {mirror.get(), f2_knuckle, f1_knuckle, -1.0};
   drive.constraints.push_back(std::move(mirror));
   for (const BodyJoint& knuckle : {f1_knuckle, f2_knuckle}) {
     auto limit = std::make_unique<btMultiBodyJointLimitConstraint>(
@@ -64,6 +65,12 @@ SpreadDrive MakeSpreadDrive(BodyJoint f1_knuckle, BodyJoint f2_knuckle, double i
     drive.constraints.push_back(std::move(limit));
   }
   return drive;
+}
+
+void CrossBodyGear::BeforeStep() const {
+  GRASPD_INVARIANT(b.link < a.body->getNumLinks(), "Bullet reads link b off body a");
+  const double q_b_read_on_a = a.body->getJointPos(b.link);
+  gear->setRelativePositionTarget(ratio * (q_b_read_on_a - b.body->getJointPos(b.link)));
 }
 
 HandShapes::HandShapes(const HandArticulation& hand) {
@@ -256,6 +263,7 @@ HandRig::HandRig(const SimHand& hand, const HandDriveSettings& drive, const Solv
   Add(std::move(spread.motor));
   for (auto& constraint : spread.constraints)
     Add(std::move(constraint));
+  spread_mirror_ = spread.mirror;
 
   for (int k = 0; k < 3; ++k) {
     Finger& f = fingers_[static_cast<std::size_t>(k)];
@@ -389,6 +397,10 @@ void HandRig::Ratchet(Finger& f) {
   btMultiBodyJointLimitConstraint* limit = f.broken ? f.distal_lock : f.proximal_lock;
   const int link = f.broken ? f.distal : f.proximal;
   limit->setLowerBound(std::max(limit->getLowerBound(), f.body->getJointPos(link) - kWormBacklash));
+}
+
+double HandRig::SpreadMirrorError() const {
+  return bodies_[1]->getJointPos(0) - bodies_[0]->getJointPos(0);
 }
 
 bool HandRig::AllClosingStalled() const {

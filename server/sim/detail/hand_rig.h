@@ -15,7 +15,8 @@
 // of 8 links and 14 DoF. Measured with bench/sim/sim_bench, the one-body build beside this one
 // in the same session: a free hand's step 25.5 -> 17.6 us, the cylinder lift trial at 240 Hz
 // 24.1 -> 31.3 trials/s. The one coupling between fingers, the spread mirror (F2 = F1), is a
-// gear constraint between two bodies.
+// gear constraint between two bodies, corrected before every step (CrossBodyGear: Bullet's own
+// gear corrects no position error across bodies).
 //
 // Drives, per finger (drivetrain.h of server/hand for the mechanism):
 //  * at rest (not closing): a velocity-0 motor on J2 with hold_torque_nm (the self-locking
@@ -67,13 +68,29 @@ struct BodyJoint {
   int link = 0;
 };
 
+// A gear constraint q_a + ratio q_b = 0 whose two joints may sit on different bodies.
+// Bullet 3.24's btMultiBodyGearConstraint reads both joint positions off its body A
+// (createConstraintRows takes q_b as bodyA->getJointPosMultiDof(linkB)), so between two bodies
+// its position error is q_a + ratio q_a(on A) - target, not the gear's: only the velocities stay
+// geared and any drift stays for good. Its relative position target enters that error with a
+// minus sign, so BeforeStep sets target = ratio (q_{A, link b} - q_b) before every physics step,
+// which turns Bullet's error into the true q_a + ratio q_b. On one body the target is 0.
+struct CrossBodyGear {
+  btMultiBodyGearConstraint* gear = nullptr;  // owned by the world's owner
+  BodyJoint a, b;
+  double ratio = 0.0;
+  void BeforeStep() const;
+};
+
 // The spread drive of every BH8 world (trial rig and servo world): a position servo on F1's
-// spread joint, F2's mirrored by a gear constraint (ratio -1, its ERP raised by coupling_erp),
-// both held inside the spread limits. Impulses are torque x step (N m s). Add them to the world
-// in this order: motor, then constraints (mirror, then the two limits).
+// spread joint, F2's mirrored by a gear constraint (ratio -1, its ERP raised by coupling_erp;
+// call mirror.BeforeStep() before every physics step), both held inside the spread limits.
+// Impulses are torque x step (N m s). Add them to the world in this order: motor, then
+// constraints (mirror, then the two limits).
 struct SpreadDrive {
   std::unique_ptr<btMultiBodyJointMotor> motor;
   std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints;
+  CrossBodyGear mirror;
 };
 SpreadDrive MakeSpreadDrive(BodyJoint f1_knuckle, BodyJoint f2_knuckle, double initial_spread_rad,
                             const hand::JointLimits& limits, double spread_impulse,
@@ -145,6 +162,10 @@ class HandRig {
                    std::vector<DriveEvent>& events);
   // Every closing finger stalled (or no finger closing).
   bool AllClosingStalled() const;
+  // Before every physics step (the spread mirror's position error, CrossBodyGear).
+  void BeforeStep() const { spread_mirror_.BeforeStep(); }
+  // F2's spread minus F1's (rad): 0 up to the mirror's error correction.
+  double SpreadMirrorError() const;
 
   hand::HandState State() const;
   Eigen::Isometry3d PalmPose() const;
@@ -189,6 +210,7 @@ class HandRig {
   std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints_;
   std::vector<btMultiBodyConstraint*> in_world_;  // those of constraints_ in the world, in order
   std::array<Finger, 3> fingers_;
+  CrossBodyGear spread_mirror_;
   btAlignedObjectArray<btQuaternion> world_to_local_;  // forward-kinematics scratch
   btAlignedObjectArray<btVector3> local_origin_;
 };

@@ -109,6 +109,7 @@ void TrialWorld::ApplyObjectForce(const Eigen::Vector3d& f_W) {
 }
 
 void TrialWorld::Step() {
+  hand_->BeforeStep();
   world_->stepSimulation(h_, 0, h_);
 }
 
