@@ -79,6 +79,13 @@
 
 namespace graspd::sim {
 
+// Bullet silently clamps every joint speed to 100 rad/s by default (btMultiBody's
+// m_maxCoordinateVelocity), so a blowing-up joint would saturate there instead of tripping a
+// trial's max_joint_speed_rad_s check (200 by default). Every hand multibody raises the clamp
+// to this: no BH8 joint turns faster than a few rad/s, and 1e4 rad/s (42 rad in a 1/240 s step)
+// only keeps the clamp from hiding a blow-up. A speed check above it could never fire.
+inline constexpr double kJointSpeedClamp_rad_s = 1e4;
+
 struct SolverSettings {
   double time_step_s = 1.0 / 240.0;
   int substeps = 1;

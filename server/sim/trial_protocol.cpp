@@ -5,6 +5,7 @@
 
 #include "server/common/check.h"
 #include "server/common/strings.h"
+#include "server/sim/sim_settings.h"
 
 namespace graspd::sim {
 namespace {
@@ -206,6 +207,10 @@ void ValidateProtocol(const TrialProtocol& protocol) {
   CheckThreshold(t.max_distance_m, "max_distance_m");
   CheckThreshold(t.max_penetration_m, "max_penetration_m");
   CheckThreshold(t.max_joint_speed_rad_s, "max_joint_speed_rad_s");
+  GRASPD_CHECK_ARG(t.max_joint_speed_rad_s <= kJointSpeedClamp_rad_s,
+                   Cat("protocol.thresholds.max_joint_speed_rad_s = ", t.max_joint_speed_rad_s,
+                       ": must be at most ", kJointSpeedClamp_rad_s,
+                       " rad/s (Bullet clamps joint speeds there, so the check could never fire)"));
 }
 
 }  // namespace graspd::sim

@@ -116,7 +116,7 @@ struct TrialThresholds {
   double max_angular_speed_rad_s = 500.0;
   double max_distance_m = 2.0;
   double max_penetration_m = 0.02;
-  double max_joint_speed_rad_s = 200.0;
+  double max_joint_speed_rad_s = 200.0;  // at most kJointSpeedClamp_rad_s (sim_settings.h)
 };
 
 struct TrialProtocol {
@@ -149,7 +149,7 @@ TrialProtocol ProtocolPreset(std::string_view name);
 
 // @throws std::invalid_argument naming the phase (by index and kind) and field when a number is
 //   not finite or out of range (durations > 0 and <= 60 s, unit directions, at least one
-//   Close phase, thresholds > 0).
+//   Close phase, thresholds > 0, max_joint_speed_rad_s <= kJointSpeedClamp_rad_s).
 void ValidateProtocol(const TrialProtocol& protocol);
 
 }  // namespace graspd::sim

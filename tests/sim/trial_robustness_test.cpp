@@ -132,6 +132,23 @@ TEST(TrialDeterminismTest, SeedDrivesThePoseNoise) {
             0.003 * std::sqrt(3.0));
 }
 
+// The hand alone blowing up (no object within reach: the same absurd stiffness on its joint
+// limits and gears) is caught by the joint-speed check. Bullet clamps joint speeds to 100 rad/s
+// unless told otherwise, which would keep a 200 rad/s limit from ever firing.
+TEST(TrialRobustnessTest, JointBlowUpIsCaughtByItsSpeed) {
+  TrialRequest r = CylinderRequest();
+  r.grasp.M_OH = cga::Motor::Translation(Eigen::Vector3d(0.0, 0.0, -1.0));
+  ClosePhase close;
+  close.min_duration_s = close.max_duration_s = 2.0;
+  r.protocol.phases = {close};
+  r.solver.erp = 50.0;
+  r.solver.coupling_erp = 50.0;
+  r.solver.time_step_s = 0.02;
+  const TrialResult a = RunTrial(r);
+  EXPECT_EQ(a.outcome, Outcome::kUnstable) << a.reason;
+  EXPECT_NE(a.reason.find("finger joint turns at"), std::string::npos) << a.reason;
+}
+
 // A NaN in the grasp pose is reported as an unstable simulation before Bullet sees it.
 TEST(TrialRobustnessTest, NanInputIsReportedNotSimulated) {
   TrialRequest r = CylinderRequest();
@@ -217,6 +234,9 @@ TEST(TrialRobustnessTest, MalformedRequestsThrow) {
   r = CylinderRequest();
   r.drive.lock_torque_nm = -1.0;
   ExpectThrowsNaming(r, "lock_torque_nm");
+  r = CylinderRequest();
+  r.protocol.thresholds.max_joint_speed_rad_s = 2.0 * kJointSpeedClamp_rad_s;
+  ExpectThrowsNaming(r, "max_joint_speed_rad_s");
 }
 
 }  // namespace

@@ -152,6 +152,7 @@ std::unique_ptr<btMultiBody> BuildHandChainBody(const HandArticulation& hand,
   // Bullet's default damping acts on absolute link velocities and would drag on a moving palm.
   body->setLinearDamping(0.0);
   body->setAngularDamping(0.0);
+  body->setMaxCoordinateVelocity(kJointSpeedClamp_rad_s);  // sim_settings.h
   return body;
 }
 
