@@ -63,7 +63,15 @@ inline constexpr int kMovingLinkCount = 8;  // btMultiBody link index = HandLink
 // 3e-7 kg m^2 is that of a ~20 mm brushless motor, giving ~4.7e-3 kg m^2 at J2, 2.6e-3 at J3:
 // a hundred times the links' own inertia. Without it the 40 g distal link would be the lightest
 // body in every contact chain, and the PGS solver needs several times more iterations to pass
-// the fingers' squeeze through it (sim_settings.h). The geometry fields (palm, clevis,
+// the fingers' squeeze through it (sim_settings.h). Known approximation: a finger has one rotor,
+// turning at 93.75 times the distal link's angle to the palm, and Bullet's link inertia acts on
+// that absolute rate, so while coupled J2 sees 4.7e-3 + (4/3)^2 2.6e-3 = 9.4e-3 kg m^2, twice
+// the one rotor's 4.7e-3 (after breakaway J3 sees exactly its 2.6e-3). The exact alternative,
+// the rotor on the distal link alone (no proximal armature), was measured at the default 12
+// iterations: the campaign (tests/sim/campaign_test.cpp) held 128 of 230 instead of 138
+// (109 instead of 133 without contact warm starting), the cylinder lift never settled and a
+// fingertip grasp's held proximal joint gave 30 mrad (tests/sim/trial_physics_test.cpp). With
+// the rotor inertia itself a guess, the factor 2 on J2 is kept. The geometry fields (palm, clevis,
 // link_behind_joint_m) are hand::LinkShapeSettings's.
 struct HandBodySettings : hand::LinkShapeSettings {
   double rotor_inertia_kg_m2 = 3e-7;
