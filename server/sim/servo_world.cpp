@@ -13,6 +13,7 @@
 #include "server/sim/detail/hand_rig.h"
 #include "server/sim/detail/narrow_phases.h"
 #include "server/sim/detail/object_shape.h"
+#include "server/sim/detail/solver_info.h"
 
 namespace graspd::sim {
 namespace {
@@ -124,18 +125,7 @@ ServoWorld::Impl::Impl(const ServoSetup& s)
                                                       solver_.get(), configuration_.get());
   world_->setGravity(btVector3(0, 0, 0));  // the object carries its own gravity
   const SolverSettings& sv = s.settings.solver;
-  btContactSolverInfo& info = world_->getSolverInfo();
-  info.m_timeStep = h_;
-  info.m_numIterations = sv.solver_iterations;
-  info.m_erp = sv.erp;
-  info.m_erp2 = sv.erp;
-  info.m_frictionERP = sv.erp;
-  info.m_globalCfm = sv.cfm;
-  info.m_splitImpulse = false;  // not implemented for multibodies (sim_settings.h)
-  info.m_warmstartingFactor = sv.warmstarting_factor;
-  info.m_leastSquaresResidualThreshold = sv.residual_threshold;
-  info.m_restitution = 0.0;
-  info.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_USE_2_FRICTION_DIRECTIONS;
+  detail::ApplySolverSettings(sv, world_->getSolverInfo());
 
   // The hand: the articulation's multibody, its colliders on the SimHand's shapes.
   const HandArticulation& art = s.hand->articulation();

@@ -42,7 +42,17 @@
 namespace graspd::sim {
 
 struct ServoWorldSettings {
-  SolverSettings solver;
+  // The trials' solver without contact warm starting (warmstarting_factor 0). The servo's hand
+  // is one 14-DoF multibody, not the trial rig's three fingers, and there warm starting did
+  // the opposite of what it does in trials (sim_settings.h): on the integration test's
+  // base-plane block (tests/integration/servo_test.cpp) the lift at 12 iterations slipped
+  // 10.0 mm / 15.7 deg with it and 6.8 mm / 10.6 deg without, against 1.4 mm / 1.6 deg at 100
+  // iterations without (2.7 mm / 4.1 deg with).
+  SolverSettings solver = [] {
+    SolverSettings s;
+    s.warmstarting_factor = 0.0;
+    return s;
+  }();
   HandDriveSettings drive;
   double control_period_s = 1.0 / 60.0;  // rounded to whole physics steps (at least one)
   double object_friction = 0.5;

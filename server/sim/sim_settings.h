@@ -8,28 +8,38 @@
 // - the 35 mm cylinder under shake at mu 0.05, 0.1, 0.5, under lift at 3, 8 and 12 kg, a sphere
 // under shake, a box under gravity6, a capsule under tug - against 1 kHz with 100 iterations as
 // the reference). Measured with graspd's exact box/cylinder and cylinder/cylinder contacts
-// (detail/narrow_phases.h) and the torsional friction trial.h documents (contact_materials.h)
-// on the shared development machine (CPU time, quiet but noisy):
+// (detail/narrow_phases.h), the torsional friction trial.h documents (contact_materials.h) and
+// contact warm starting at 0.5 (below), on the shared development machine (CPU time, quiet but
+// noisy):
 //     setting        agree   mean / max |slip - reference|   us per step
-//     240 Hz x 8     8/9       3.9 / 14 mm                     34
-//     240 Hz x 12    8/9       2.3 / 14 mm                     39      <- default
-//     240 Hz x 20    9/9       1.5 / 7.2 mm                    51
-//     240 Hz x 30    8/9       2.3 / 13 mm                     65
-//     1 kHz x 8      9/9       1.7 / 11 mm                     34 (4.2x the steps)
-//     1 kHz x 20     9/9       0.2 / 0.9 mm                    51
-// The 240 Hz disagreements are the borderline case (mu 0.1 under a 5 g shake: the reference
-// slips 14 mm, 240 Hz x 12 holds it within 0.4 mm); on the eight clear cases 240 Hz x 12 stays
-// within 3.3 mm of the reference. (Before those contacts, with Bullet's GJK on the curved
-// shapes, the mean errors were 5-6 mm at 240 Hz.) Hence:
+//     240 Hz x 8     9/9       1.7 / 6.0 mm                    34
+//     240 Hz x 12    9/9       0.7 / 2.3 mm                    36      <- default
+//     240 Hz x 20    9/9       1.2 / 4.6 mm                    49
+//     240 Hz x 30    9/9       1.4 / 5.5 mm                    63
+//     1 kHz x 8      9/9       1.1 / 7.2 mm                    35 (4.2x the steps)
+//     1 kHz x 20     9/9       0.3 / 1.0 mm                    50
+// The largest errors are the borderline case (mu 0.1 under a 5 g shake: the reference slips
+// 15 mm, 240 Hz x 12 17 mm). Without warm starting 240 Hz x 12 agreed on 8 of 9 (2.3 / 14 mm:
+// it held that case within 0.4 mm), and before graspd's contacts, with Bullet's GJK on the
+// curved shapes, the mean errors were 5-6 mm at 240 Hz. Hence:
 //  * time_step_s = 1/240 s: the coarsest the brief allows, a quarter of the 1 kHz cost; use
-//    1e-3 (with 8 iterations) for borderline grasps.
-//  * solver_iterations = 12: fewer (8) save an eighth of the step but let the box slip under
-//    gravity6 (11 mm; the reference holds it within 0.8 mm) and raise the sphere's slip error
-//    by half (5.4 against 3.5 mm; the reference slips 0.25 mm); 20 agree on all nine cases
-//    for 30 % more time per step. The drives' reflected rotor inertia (hand_articulation.h)
-//    is what makes so few enough: without it the same squeeze needed more than 30.
-//    residual_threshold ends a step's sweeps early once the squared residual is below it
-//    (1e-9 (m/s)^2).
+//    1e-3 for borderline grasps.
+//  * solver_iterations = 12: fewer (8) save 5-8 % of the step but double the errors, and two
+//    tests fail with them (tests/sim/trial_physics_test.cpp: the TorqueSwitch breakaway;
+//    tests/plugins/servo_closed_loop_test.cpp); more buy no accuracy at 240 Hz. The
+//    drives' reflected rotor inertia (hand_articulation.h) is what makes so few enough:
+//    without it the same squeeze needed more than 30. residual_threshold ends a step's sweeps
+//    early once the largest squared velocity change of a row is below it (1e-9 (m/s)^2); in
+//    a squeeze that never happens (1e-8 and 1e-7 changed no trial's time).
+//  * warmstarting_factor = 0.5: each multibody contact row starts from this share of its
+//    impulse in the last step (detail/solver_info.h: SOLVER_USE_ARTICULATED_WARMSTARTING;
+//    Bullet has it off by default, "it has issues gaining energy"). It brought 240 Hz x 12
+//    from 8/9 and 2.3 / 14 mm to the table's 9/9 and 0.7 / 2.3 mm, and the campaign
+//    (tests/sim/campaign_test.cpp) from 133 to 138 of 230 held, for no time. Bullet's 0.85
+//    gains energy indeed: the cylinder held in a power grasp kept buzzing at 2-9 mm/s
+//    relative to the palm and never counted as stable (1.45 / 5.2 mm in the table); 0.3
+//    converges less (1.3 / 5.1 mm). 0 turns it off (the servo world's default,
+//    servo_world.h). Motor, limit and gear rows always start from zero.
 //  * erp = 0.2 for contacts and joint limits (Bullet's default: penetration is corrected over
 //    ~5 steps; higher values inject energy into the three-finger squeeze), cfm = 0.
 //  * coupling_erp = 0.8: the effective error reduction of the distal = proximal / 3 gear
@@ -37,9 +47,7 @@
 //    well above the contacts' because the real coupling is a rigid gear train).
 //  * substeps: physics steps per control step (the drive logic, outcome checks and trajectory
 //    samples run once per control step). 1 by default.
-//  * Split impulse is off: Bullet does not implement it for multibodies, and with it on the
-//    joint limits would lose their position correction. Warm starting stays on (Bullet uses it
-//    for rigid rows; it disables it for multibody contacts).
+//  * Split impulse is off: Bullet does not implement it for multibody contacts.
 //
 // Drives (HandDriveSettings). The BH8 has one motor per finger and one for the spread, all
 // through worm gears (non-backdrivable). Torques are at the joints, N m:
@@ -94,7 +102,7 @@ struct SolverSettings {
   double erp = 0.2;
   double cfm = 0.0;
   double coupling_erp = 0.8;
-  double warmstarting_factor = 0.85;
+  double warmstarting_factor = 0.5;  // of the last step's contact impulses
 };
 
 struct HandDriveSettings {

@@ -6,6 +6,7 @@
 
 #include "server/sim/detail/contact_materials.h"
 #include "server/sim/detail/object_shape.h"
+#include "server/sim/detail/solver_info.h"
 
 namespace graspd::sim::detail {
 namespace {
@@ -34,18 +35,7 @@ TrialWorld::TrialWorld(const TrialRequest& r, const hand::HandState& initial,
                                                       solver_.get(), configuration_.get());
   world_->setGravity(btVector3(0, 0, 0));  // the object carries its own gravity
 
-  btContactSolverInfo& info = world_->getSolverInfo();
-  info.m_timeStep = h_;
-  info.m_numIterations = r.solver.solver_iterations;
-  info.m_erp = r.solver.erp;
-  info.m_erp2 = r.solver.erp;
-  info.m_frictionERP = r.solver.erp;
-  info.m_globalCfm = r.solver.cfm;
-  info.m_splitImpulse = false;  // not implemented for multibodies (see sim_settings.h)
-  info.m_warmstartingFactor = r.solver.warmstarting_factor;
-  info.m_leastSquaresResidualThreshold = r.solver.residual_threshold;
-  info.m_restitution = 0.0;
-  info.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_USE_2_FRICTION_DIRECTIONS;
+  ApplySolverSettings(r.solver, world_->getSolverInfo());
 
   hand_ =
       std::make_unique<HandRig>(*r.hand, r.drive, r.solver, world_.get(), initial, X_WH,
