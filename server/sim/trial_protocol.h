@@ -104,7 +104,10 @@ struct TrialThresholds {
   double slip_verdict_s = 0.25;
   double drop_distance_m = 0.05;
   double contact_persistence_s = 0.2;
-  double contact_distance_m = 0.001;  // a manifold point this close counts as a contact
+  // A manifold point this close counts as a contact. Bullet keeps a hand-object point only
+  // while it is within the pair's breaking threshold (2 % of the smaller shape's motion disc:
+  // ~0.7 mm for a finger link), so values above that count every point it keeps.
+  double contact_distance_m = 0.001;
   double closing_push_limit_m = 0.05;
   double start_penetration_m = 0.002;
   // Time to stable grasp: the object's speed relative to the palm stays below these.

@@ -14,6 +14,8 @@
 // spinning values; with the sum of cross products above that made s_AB = mu_o (r_t + mu_h),
 // 0.50 m instead of 1.5 mm with the defaults, so that no contact could ever spin
 // (tests/sim/contact_materials_test.cpp reads the combined values off Bullet).
+// Bullet clamps both combinations at 10 separately, so with hand_friction * object_friction
+// above 10 (no real material pair) mu is 10 while the lever stays the unclamped product.
 #pragma once
 
 namespace graspd::sim::detail {

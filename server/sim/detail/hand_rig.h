@@ -6,7 +6,10 @@
 // Bodies. Each finger is a btMultiBody of its own: F1 and F2 knuckle -> proximal -> distal,
 // F3 proximal -> distal, each with a kinematic base (CF_KINEMATIC_OBJECT) at the palm frame H
 // that the trial protocol moves (pose and velocity before every physics step; contacts see that
-// velocity; no force moves it: the arm is infinitely stiff). The palm's collider is F3's base.
+// velocity; no force moves it: the arm is infinitely stiff). Known approximation: Bullet gives
+// a kinematic base no acceleration, so the links ride along with the palm's motion and feel no
+// inertial load from it (in a 5 g shake about m a r ~ 0.3 N m at a joint, against the worms'
+// 2-20 N m). The palm's collider is F3's base.
 // Why three bodies and not one: with a kinematic palm the fingers share no dynamics (the palm
 // takes no reaction), so the split changes no motion (only the solver's row order), but
 // Bullet's multibody solver pays, for every constraint row (each contact's normal, friction and
