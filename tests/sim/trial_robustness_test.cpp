@@ -132,23 +132,6 @@ TEST(TrialDeterminismTest, SeedDrivesThePoseNoise) {
             0.003 * std::sqrt(3.0));
 }
 
-// The hand alone blowing up (no object within reach: the same absurd stiffness on its joint
-// limits and gears) is caught by the joint-speed check. Bullet clamps joint speeds to 100 rad/s
-// unless told otherwise, which would keep a 200 rad/s limit from ever firing.
-TEST(TrialRobustnessTest, JointBlowUpIsCaughtByItsSpeed) {
-  TrialRequest r = CylinderRequest();
-  r.grasp.M_OH = cga::Motor::Translation(Eigen::Vector3d(0.0, 0.0, -1.0));
-  ClosePhase close;
-  close.min_duration_s = close.max_duration_s = 2.0;
-  r.protocol.phases = {close};
-  r.solver.erp = 50.0;
-  r.solver.coupling_erp = 50.0;
-  r.solver.time_step_s = 0.02;
-  const TrialResult a = RunTrial(r);
-  EXPECT_EQ(a.outcome, Outcome::kUnstable) << a.reason;
-  EXPECT_NE(a.reason.find("finger joint turns at"), std::string::npos) << a.reason;
-}
-
 // A NaN in the grasp pose is reported as an unstable simulation before Bullet sees it.
 TEST(TrialRobustnessTest, NanInputIsReportedNotSimulated) {
   TrialRequest r = CylinderRequest();
@@ -165,16 +148,35 @@ TEST(TrialRobustnessTest, NanInputIsReportedNotSimulated) {
   EXPECT_EQ(RunTrial(r).outcome, Outcome::kUnstable);
 }
 
-// Absurd stiffness (an error reduction of 50 per step) on a coarse step blows the simulation
-// up; the trial says so and returns.
-TEST(TrialRobustnessTest, BlowUpIsAnOutcome) {
-  TrialRequest r = CylinderRequest();
+// Absurd stiffness: an error reduction of 50 per step on a coarse step.
+void MakeAbsurdlyStiff(TrialRequest& r) {
   r.solver.erp = 50.0;
   r.solver.coupling_erp = 50.0;
   r.solver.time_step_s = 0.02;
+}
+
+// It blows the simulation up; the trial says so and returns.
+TEST(TrialRobustnessTest, BlowUpIsAnOutcome) {
+  TrialRequest r = CylinderRequest();
+  MakeAbsurdlyStiff(r);
   const TrialResult a = RunTrial(r);
   EXPECT_EQ(a.outcome, Outcome::kUnstable) << a.reason;
   EXPECT_NE(a.reason.find("unstable"), std::string::npos) << a.reason;
+}
+
+// The hand alone blowing up (no object within reach, the same stiffness on its joint limits
+// and gears) is caught by the joint-speed check. Bullet clamps joint speeds to 100 rad/s unless
+// told otherwise, which would keep a 200 rad/s limit from ever firing.
+TEST(TrialRobustnessTest, JointBlowUpIsCaughtByItsSpeed) {
+  TrialRequest r = CylinderRequest();
+  r.grasp.M_OH = cga::Motor::Translation(Eigen::Vector3d(0.0, 0.0, -1.0));
+  ClosePhase close;
+  close.min_duration_s = close.max_duration_s = 2.0;
+  r.protocol.phases = {close};
+  MakeAbsurdlyStiff(r);
+  const TrialResult a = RunTrial(r);
+  EXPECT_EQ(a.outcome, Outcome::kUnstable) << a.reason;
+  EXPECT_NE(a.reason.find("finger joint turns at"), std::string::npos) << a.reason;
 }
 
 // A palm placed inside the object is refused before anything moves, naming the link.
