@@ -11,7 +11,8 @@
 //    none); motor, limit and gear rows always start from zero;
 //  * the torsional (spinning) friction rows are only iterated with SOLVER_USE_2_FRICTION_
 //    DIRECTIONS and implicit cone friction (no SOLVER_DISABLE_IMPLICIT_CONE_FRICTION): without
-//    them Bullet would build those rows and never solve them;
+//    them Bullet would build those rows and never solve them (tests/sim/
+//    contact_materials_test.cpp spins a ball on a link past its torsional limit and not below);
 //  * split impulse is off (Bullet has none for multibody contacts).
 #pragma once
 
