@@ -19,6 +19,7 @@ graspd_library(graspd_sim
     trial.cpp
     trial_protocol.cpp
     detail/box_cylinder_collision.cpp
+    detail/bullet_world.cpp
     detail/cylinder_cylinder_collision.cpp
     detail/hand_rig.cpp
     detail/narrow_phase_manifold.cpp

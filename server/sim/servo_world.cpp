@@ -9,20 +9,16 @@
 #include "server/common/check.h"
 #include "server/common/strings.h"
 #include "server/sim/detail/bullet.h"
-#include "server/sim/detail/contact_materials.h"
+#include "server/sim/detail/bullet_world.h"
 #include "server/sim/detail/hand_rig.h"
-#include "server/sim/detail/narrow_phases.h"
-#include "server/sim/detail/object_shape.h"
-#include "server/sim/detail/solver_info.h"
 
 namespace graspd::sim {
 namespace {
 
 constexpr double kMm = 1000.0;
 constexpr double kDeg = 180.0 / 3.14159265358979323846;
-// Collision groups: the hand meets the object only (its links never collide with each other).
-constexpr int kHandGroup = 1 << 6;
-constexpr int kObjectGroup = 1 << 7;
+using detail::kHandGroup;
+using detail::kObjectGroup;
 using detail::kProximalLink;
 using detail::kSpreadLink;
 // The fastest a finger closes during the lift check (rad/s); see Lift().
@@ -79,12 +75,7 @@ class ServoWorld::Impl {
   bool lifted_ = false;
   std::string unstable_reason_;
 
-  std::unique_ptr<btDefaultCollisionConfiguration> configuration_;
-  detail::NarrowPhases narrow_phases_;  // the trials' contacts; before the dispatcher
-  std::unique_ptr<btCollisionDispatcher> dispatcher_;
-  std::unique_ptr<btDbvtBroadphase> broadphase_;
-  std::unique_ptr<btMultiBodyConstraintSolver> solver_;
-  std::unique_ptr<btMultiBodyDynamicsWorld> world_;
+  detail::BulletWorld bullet_;  // the trials' contacts, solver and materials
   std::unique_ptr<btMultiBody> body_;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders_;
   std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints_;
@@ -101,7 +92,7 @@ class ServoWorld::Impl {
   template <typename T>
   T* Add(std::unique_ptr<T> c) {
     T* raw = c.get();
-    world_->addMultiBodyConstraint(raw);
+    bullet_.world->addMultiBodyConstraint(raw);
     constraints_.push_back(std::move(c));
     return raw;
   }
@@ -112,29 +103,18 @@ ServoWorld::Impl::Impl(const ServoSetup& s)
       h_(s.settings.solver.time_step_s),
       substeps_(std::max(1, static_cast<int>(std::lround(s.settings.control_period_s / h_)))),
       X_BO_(s.object->X_OB().inverse()),
-      palm_(s.X_WH) {
-  btDefaultCollisionConstructionInfo pools;
-  pools.m_defaultMaxPersistentManifoldPoolSize = 64;
-  pools.m_defaultMaxCollisionAlgorithmPoolSize = 64;
-  configuration_ = std::make_unique<btDefaultCollisionConfiguration>(pools);
-  dispatcher_ = std::make_unique<btCollisionDispatcher>(configuration_.get());
-  narrow_phases_.RegisterOn(dispatcher_.get());
-  broadphase_ = std::make_unique<btDbvtBroadphase>();
-  solver_ = std::make_unique<btMultiBodyConstraintSolver>();
-  world_ = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher_.get(), broadphase_.get(),
-                                                      solver_.get(), configuration_.get());
-  world_->setGravity(btVector3(0, 0, 0));  // the object carries its own gravity
+      palm_(s.X_WH),
+      bullet_(s.settings.solver) {
   const SolverSettings& sv = s.settings.solver;
-  detail::ApplySolverSettings(sv, world_->getSolverInfo());
 
   // The hand: the articulation's multibody, its colliders on the SimHand's shapes.
   const HandArticulation& art = s.hand->articulation();
   const hand::HandState initial = hand::CoupledHandState(art.model(), s.spread_rad, s.proximal_rad);
   body_ = detail::BuildHandMultiBody(art, initial, s.X_WH);
-  world_->addMultiBody(body_.get());
+  bullet_.world->addMultiBody(body_.get());
   for (int i = -1; i < kMovingLinkCount; ++i) {
     colliders_.push_back(detail::AttachHandCollider(
-        world_.get(), s.hand->shapes(), body_.get(), i, static_cast<HandLink>(i + 1),
+        bullet_.world.get(), s.hand->shapes(), body_.get(), i, static_cast<HandLink>(i + 1),
         s.settings.hand_friction, /*torsional_friction_m=*/0.0, kHandGroup, kObjectGroup));
   }
   body_->setBaseDynamicType(btCollisionObject::CF_KINEMATIC_OBJECT);
@@ -177,40 +157,25 @@ ServoWorld::Impl::Impl(const ServoSetup& s)
   }
 
   // The object on its fixture.
-  const SimObject& object = *s.object;
-  btRigidBody::btRigidBodyConstructionInfo body_info(
-      object.mass_kg(), nullptr, object.shape().root(), detail::ToBt(object.inertia_B()));
-  const detail::ContactMaterial material = detail::ObjectMaterial(s.settings.object_friction);
-  body_info.m_friction = material.friction;
-  body_info.m_restitution = 0.0;
-  body_info.m_rollingFriction = 0.0;
-  body_info.m_spinningFriction = material.spinning_friction;
-  body_info.m_linearDamping = 0.0;
-  body_info.m_angularDamping = 0.0;
-  body_info.m_startWorldTransform = detail::ToBt(Eigen::Isometry3d(s.X_WO * object.X_OB()));
-  object_ = std::make_unique<btRigidBody>(body_info);
-  object_->setFlags(object_->getFlags() | BT_DISABLE_WORLD_GRAVITY);
-  object_->setGravity(btVector3(0, 0, 0));
-  object_->setActivationState(DISABLE_DEACTIVATION);
-  object_->setUserIndex(detail::kObjectIndex);
-  world_->addRigidBody(object_.get(), kObjectGroup, kHandGroup);
+  object_ =
+      detail::AddObjectBody(bullet_.world.get(), *s.object, s.X_WO, s.settings.object_friction);
   fixture_ = std::make_unique<btGeneric6DofSpring2Constraint>(*object_, btTransform::getIdentity());
   for (int axis = 0; axis < 6; ++axis)
     fixture_->setLimit(axis, 0.0, 0.0);
-  world_->addConstraint(fixture_.get(), /*disableCollisionsBetweenLinkedBodies=*/true);
-  world_->performDiscreteCollisionDetection();
+  bullet_.world->addConstraint(fixture_.get(), /*disableCollisionsBetweenLinkedBodies=*/true);
+  bullet_.world->performDiscreteCollisionDetection();
 }
 
 ServoWorld::Impl::~Impl() {
   ReleaseObject();
-  world_->removeRigidBody(object_.get());
+  bullet_.world->removeRigidBody(object_.get());
   for (auto it = constraints_.rbegin(); it != constraints_.rend(); ++it) {
-    world_->removeMultiBodyConstraint(it->get());
+    bullet_.world->removeMultiBodyConstraint(it->get());
   }
   for (auto it = colliders_.rbegin(); it != colliders_.rend(); ++it) {
-    world_->removeCollisionObject(it->get());
+    bullet_.world->removeCollisionObject(it->get());
   }
-  world_->removeMultiBody(body_.get());
+  bullet_.world->removeMultiBody(body_.get());
 }
 
 void ServoWorld::Impl::SetPalm(const Eigen::Isometry3d& X_WH, const Eigen::Vector3d& v,
@@ -236,14 +201,14 @@ void ServoWorld::Impl::Drive(const ServoCommand& c) {
 
 void ServoWorld::Impl::PhysicsStep() {
   spread_mirror_.BeforeStep();
-  world_->stepSimulation(h_, 0, h_);
+  bullet_.world->stepSimulation(h_, 0, h_);
   ++steps_;
   time_ += h_;
 }
 
 void ServoWorld::Impl::ReleaseObject() {
   if (fixture_ == nullptr) return;
-  world_->removeConstraint(fixture_.get());
+  bullet_.world->removeConstraint(fixture_.get());
   fixture_.reset();
 }
 
@@ -255,8 +220,8 @@ void ServoWorld::Impl::Scan(ServoObservation& o) const {
   o.link_touching.fill(false);
   o.contact_points = 0;
   const double reach = s_.settings.thresholds.contact_distance_m;
-  for (int i = 0; i < dispatcher_->getNumManifolds(); ++i) {
-    const btPersistentManifold* m = dispatcher_->getManifoldByIndexInternal(i);
+  for (int i = 0; i < bullet_.dispatcher->getNumManifolds(); ++i) {
+    const btPersistentManifold* m = bullet_.dispatcher->getManifoldByIndexInternal(i);
     const int ia = m->getBody0()->getUserIndex(), ib = m->getBody1()->getUserIndex();
     int link = -1;
     if (ia == detail::kObjectIndex && ib >= 0 && ib < kHandLinkCount) link = ib;

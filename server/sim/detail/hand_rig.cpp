@@ -400,10 +400,6 @@ void HandRig::Ratchet(Finger& f) {
   limit->setLowerBound(std::max(limit->getLowerBound(), f.body->getJointPos(link) - kWormBacklash));
 }
 
-double HandRig::SpreadMirrorError() const {
-  return bodies_[1]->getJointPos(0) - bodies_[0]->getJointPos(0);
-}
-
 bool HandRig::AllClosingStalled() const {
   return std::all_of(fingers_.begin(), fingers_.end(),
                      [](const Finger& f) { return !f.closing || f.stalled; });

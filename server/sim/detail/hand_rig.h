@@ -167,8 +167,6 @@ class HandRig {
   bool AllClosingStalled() const;
   // Before every physics step (the spread mirror's position error, CrossBodyGear).
   void BeforeStep() const { spread_mirror_.BeforeStep(); }
-  // F2's spread minus F1's (rad): 0 up to the mirror's error correction.
-  double SpreadMirrorError() const;
 
   hand::HandState State() const;
   Eigen::Isometry3d PalmPose() const;

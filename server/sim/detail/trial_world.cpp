@@ -4,65 +4,20 @@
 #include <algorithm>
 #include <cmath>
 
-#include "server/sim/detail/contact_materials.h"
-#include "server/sim/detail/object_shape.h"
-#include "server/sim/detail/solver_info.h"
-
 namespace graspd::sim::detail {
-namespace {
-
-// Collision groups: the hand meets the object only (its own links never collide).
-constexpr int kHandGroup = 1 << 6;
-constexpr int kObjectGroup = 1 << 7;
-
-}  // namespace
 
 TrialWorld::TrialWorld(const TrialRequest& r, const hand::HandState& initial,
                        const Eigen::Isometry3d& X_WH, const Eigen::Isometry3d& X_WO)
-    : h_(r.solver.time_step_s), X_BO_(r.object->X_OB().inverse()) {
-  // Bullet's default pools (4096 manifolds and algorithms, megabytes zeroed per world) dwarf a
-  // trial's needs: one object against nine links uses a few dozen; beyond the pool Bullet
-  // falls back to the heap.
-  btDefaultCollisionConstructionInfo pools;
-  pools.m_defaultMaxPersistentManifoldPoolSize = 64;
-  pools.m_defaultMaxCollisionAlgorithmPoolSize = 64;
-  configuration_ = std::make_unique<btDefaultCollisionConfiguration>(pools);
-  dispatcher_ = std::make_unique<btCollisionDispatcher>(configuration_.get());
-  narrow_phases_.RegisterOn(dispatcher_.get());
-  broadphase_ = std::make_unique<btDbvtBroadphase>();
-  solver_ = std::make_unique<btMultiBodyConstraintSolver>();
-  world_ = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher_.get(), broadphase_.get(),
-                                                      solver_.get(), configuration_.get());
-  world_->setGravity(btVector3(0, 0, 0));  // the object carries its own gravity
-
-  ApplySolverSettings(r.solver, world_->getSolverInfo());
-
+    : h_(r.solver.time_step_s), X_BO_(r.object->X_OB().inverse()), bullet_(r.solver) {
   hand_ =
-      std::make_unique<HandRig>(*r.hand, r.drive, r.solver, world_.get(), initial, X_WH,
+      std::make_unique<HandRig>(*r.hand, r.drive, r.solver, bullet_.world.get(), initial, X_WH,
                                 r.hand_friction, r.torsional_friction_m, kHandGroup, kObjectGroup);
-
-  const SimObject& object = *r.object;
-  btRigidBody::btRigidBodyConstructionInfo body_info(
-      object.mass_kg(), nullptr, object.shape().root(), ToBt(object.inertia_B()));
-  const ContactMaterial material = ObjectMaterial(r.object_friction);
-  body_info.m_friction = material.friction;
-  body_info.m_restitution = 0.0;
-  body_info.m_rollingFriction = 0.0;
-  body_info.m_spinningFriction = material.spinning_friction;  // the hand's pads twist (trial.h)
-  body_info.m_linearDamping = 0.0;
-  body_info.m_angularDamping = 0.0;
-  body_info.m_startWorldTransform = ToBt(Eigen::Isometry3d(X_WO * object.X_OB()));
-  object_ = std::make_unique<btRigidBody>(body_info);
-  object_->setFlags(object_->getFlags() | BT_DISABLE_WORLD_GRAVITY);
-  object_->setGravity(btVector3(0, 0, 0));
-  object_->setActivationState(DISABLE_DEACTIVATION);
-  object_->setUserIndex(kObjectIndex);
-  world_->addRigidBody(object_.get(), kObjectGroup, kHandGroup);
+  object_ = AddObjectBody(bullet_.world.get(), *r.object, X_WO, r.object_friction);
 }
 
 TrialWorld::~TrialWorld() {
   ReleaseObject();
-  world_->removeRigidBody(object_.get());
+  bullet_.world->removeRigidBody(object_.get());
   hand_.reset();
 }
 
@@ -81,12 +36,12 @@ void TrialWorld::HoldObject() {
     fixture_->setLimit(axis, 0.0, 0.0);
   fixture_feedback_ = btJointFeedback();
   fixture_->setJointFeedback(&fixture_feedback_);
-  world_->addConstraint(fixture_.get(), /*disableCollisionsBetweenLinkedBodies=*/true);
+  bullet_.world->addConstraint(fixture_.get(), /*disableCollisionsBetweenLinkedBodies=*/true);
 }
 
 void TrialWorld::ReleaseObject() {
   if (fixture_ == nullptr) return;
-  world_->removeConstraint(fixture_.get());
+  bullet_.world->removeConstraint(fixture_.get());
   fixture_.reset();
 }
 
@@ -100,19 +55,19 @@ void TrialWorld::ApplyObjectForce(const Eigen::Vector3d& f_W) {
 
 void TrialWorld::Step() {
   hand_->BeforeStep();
-  world_->stepSimulation(h_, 0, h_);
+  bullet_.world->stepSimulation(h_, 0, h_);
 }
 
 void TrialWorld::DetectCollisions() {
-  world_->performDiscreteCollisionDetection();
+  bullet_.world->performDiscreteCollisionDetection();
 }
 
 ContactScan TrialWorld::Scan(double contact_distance_m) const {
   ContactScan scan;
   const Eigen::Isometry3d X_OW = ObjectPose().inverse();
-  const int manifolds = dispatcher_->getNumManifolds();
+  const int manifolds = bullet_.dispatcher->getNumManifolds();
   for (int i = 0; i < manifolds; ++i) {
-    const btPersistentManifold* m = dispatcher_->getManifoldByIndexInternal(i);
+    const btPersistentManifold* m = bullet_.dispatcher->getManifoldByIndexInternal(i);
     const int ia = m->getBody0()->getUserIndex();
     const int ib = m->getBody1()->getUserIndex();
     const auto is_link = [](int index) { return index >= 0 && index < kHandLinkCount; };

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "server/sim/detail/bullet.h"
+#include "server/sim/detail/bullet_world.h"
 #include "server/sim/detail/hand_rig.h"
-#include "server/sim/detail/narrow_phases.h"
 #include "server/sim/trial.h"
 
 namespace graspd::sim::detail {
@@ -63,12 +63,7 @@ class TrialWorld {
  private:
   double h_;
   Eigen::Isometry3d X_BO_;
-  std::unique_ptr<btDefaultCollisionConfiguration> configuration_;
-  NarrowPhases narrow_phases_;  // before the dispatcher they are registered on
-  std::unique_ptr<btCollisionDispatcher> dispatcher_;
-  std::unique_ptr<btDbvtBroadphase> broadphase_;
-  std::unique_ptr<btMultiBodyConstraintSolver> solver_;
-  std::unique_ptr<btMultiBodyDynamicsWorld> world_;
+  BulletWorld bullet_;
   std::unique_ptr<HandRig> hand_;
   std::unique_ptr<btRigidBody> object_;
   std::unique_ptr<btGeneric6DofSpring2Constraint> fixture_;
