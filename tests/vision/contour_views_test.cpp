@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <random>
 
 #include "tests/vision/synthetic_sequence.h"
 
@@ -89,6 +90,38 @@ TEST(ContourViewsTest, SamplesLieOnTheOutlineBetweenStoredViews) {
 // A camera that sees the object smaller reads every k-th stored point: the samples stay about
 // spacing_px apart (the pinhole's pixel spacing scales with 1 / depth), never fewer than
 // needed for the fit's 6 degrees of freedom.
+// The band search finds the stored direction a full scan finds, for random directions and at
+// the poles, the equator and the stored directions themselves (where the band is narrowest).
+TEST(ContourViewsTest, NearestDirectionAgreesWithAFullScan) {
+  const auto model = ts::Cylinder();
+  const ContourMesh mesh(model->surface_mesh());
+  for (const int count : {1, 2, 7, 500, kDirections}) {
+    const ContourViews views(mesh, Eigen::Vector3d::Zero(), 0.07, count, kPoints);
+    const auto full_scan = [&](const Eigen::Vector3d& d) {
+      int best = 0;
+      for (int k = 1; k < count; ++k) {
+        if (views.direction(k).dot(d) > views.direction(best).dot(d)) best = k;
+      }
+      return best;
+    };
+    std::vector<Eigen::Vector3d> queries = {Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitZ(),
+                                            Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitY()};
+    std::mt19937 rng(7);
+    std::normal_distribution<double> gauss;
+    for (int i = 0; i < 2000; ++i)
+      queries.push_back(Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng)).normalized());
+    for (int k = 0; k < count; k += std::max(1, count / 50))
+      queries.push_back(views.direction(k));
+    for (const Eigen::Vector3d& d : queries) {
+      const int expected = full_scan(d);
+      const int found = views.NearestDirection(d);
+      // Equal dot products are equally near; otherwise the very index.
+      EXPECT_EQ(views.direction(found).dot(d), views.direction(expected).dot(d))
+          << count << " directions, query " << d.transpose() << ": " << found << " vs " << expected;
+    }
+  }
+}
+
 TEST(ContourViewsTest, FarCameraReadsFewerPoints) {
   const StereoCalibration rig = ts::TestRig();
   const auto model = ts::Cylinder();

@@ -18,6 +18,9 @@ constexpr int kOversampling = 4;
 // Offset along the stored normal whose projection gives a camera's image normal (m): small
 // against any camera distance, large against rounding.
 constexpr double kNormalProbe_m = 1e-4;
+// NearestDirection's band is this much wider than the best angle (rad): acos near 1 loses
+// about sqrt(machine epsilon) of its argument's precision.
+constexpr double kBandRounding = 1e-6;
 
 }  // namespace
 
@@ -38,13 +41,31 @@ ContourViews::ContourViews(const ContourMesh& mesh, const Eigen::Vector3d& centr
 ContourViews::~ContourViews() = default;
 
 int ContourViews::NearestDirection(const Eigen::Vector3d& d_O) const {
-  int best = 0;
-  double best_dot = -2.0;
-  for (std::size_t k = 0; k < directions_.size(); ++k) {
-    const double dot = directions_[k].dot(d_O);
-    if (dot > best_dot) {
-      best_dot = dot;
-      best = static_cast<int>(k);
+  // The stored directions are a Fibonacci spiral (sphere_directions.h): z_k = 1 - (2k + 1) / n
+  // falls with k. Since z is the cosine of the polar angle, two directions an angle a apart
+  // differ in z by at most a, so once the nearest so far lies at angle a, only the directions
+  // with |z_k - z| <= a can beat it. The search starts at the index whose z is nearest and
+  // walks both ways until that band is left: about n a of the n directions (a ~ 1.8 degrees
+  // for 4000: ~130 instead of all 4000, which a full scan per contour sample read).
+  const int n = static_cast<int>(directions_.size());
+  const double z = std::clamp(d_O.z(), -1.0, 1.0);
+  const double k_of_z = std::round(((1.0 - z) * n - 1.0) / 2.0);
+  const int start = static_cast<int>(std::clamp(k_of_z, 0.0, static_cast<double>(n - 1)));
+  int best = start;
+  double best_dot = directions_[static_cast<std::size_t>(start)].dot(d_O);
+  // The band's half-width: the best angle so far, widened against acos's rounding.
+  const auto reach = [&] { return std::acos(std::clamp(best_dot, -1.0, 1.0)) + kBandRounding; };
+  double band = reach();
+  for (const int step : {-1, 1}) {
+    for (int k = start + step; k >= 0 && k < n; k += step) {
+      const Eigen::Vector3d& d = directions_[static_cast<std::size_t>(k)];
+      if (std::abs(d.z() - z) > band) break;  // z only moves further away on this side
+      const double dot = d.dot(d_O);
+      if (dot > best_dot || (dot == best_dot && k < best)) {  // ties: the lowest index
+        best_dot = dot;
+        best = k;
+        band = reach();
+      }
     }
   }
   return best;

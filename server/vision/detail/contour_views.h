@@ -54,7 +54,8 @@ class ContourViews {
   void Sample(const CameraIntrinsics& camera, const Eigen::Isometry3d& X_C_O, double spacing_px,
               std::vector<ContourSample>& out) const;
 
-  // Index of the stored direction nearest to unit direction d_O (for tests).
+  // Index of the stored direction nearest to unit direction d_O, the lowest of equally near
+  // ones: a search of the z band that can hold it (about 130 of 4000 directions).
   int NearestDirection(const Eigen::Vector3d& d_O) const;
   const Eigen::Vector3d& direction(int view) const {
     return directions_[static_cast<std::size_t>(view)];
