@@ -22,9 +22,14 @@ graspd_library(graspd_sim
     detail/bullet_world.cpp
     detail/cylinder_cylinder_collision.cpp
     detail/hand_rig.cpp
+    detail/joint_space_solver.cpp
     detail/narrow_phase_manifold.cpp
     detail/object_shape.cpp
     detail/phase_motion.cpp
     detail/trial_world.cpp
   PUBLIC_DEPS graspd_cga graspd_hand graspd_geometry graspd_metrics Eigen3::Eigen graspd_common
   PRIVATE_DEPS PkgConfig::BULLET ${GRASPD_HACD_LIBRARY})
+# The joint-space solver is bit-identical to Bullet's only with Bullet's roundings: Debian builds
+# it for plain x86-64, where no multiply-add is fused (detail/joint_space_solver.h).
+set_source_files_properties(detail/joint_space_solver.cpp PROPERTIES COMPILE_OPTIONS
+                            -ffp-contract=off)

@@ -103,6 +103,9 @@ struct SolverSettings {
   double cfm = 0.0;
   double coupling_erp = 0.8;
   double warmstarting_factor = 0.5;  // of the last step's contact impulses
+  // Bullet's own solver sweeps instead of graspd's, which skip the hand's base entries and
+  // give bit-identical results faster (detail/joint_space_solver.h): for the test of that.
+  bool bullet_iterations = false;
 };
 
 struct HandDriveSettings {

@@ -103,6 +103,25 @@ TEST(TrialDeterminismTest, SameRequestSameNumbers) {
   ExpectIdentical(a, b);
 }
 
+// graspd's solver sweeps (server/sim/detail/joint_space_solver.h) are Bullet's less the
+// arithmetic on exact zeros: the same trials through Bullet's own sweeps give the same numbers
+// to the last bit, sampled every step - closing, lift and both shakes, and the object pulled six
+// ways (every row kind: motors, gears, limits, normals, cone friction and torsion).
+TEST(TrialDeterminismTest, JointSpaceSweepsMatchBulletsBitForBit) {
+  for (const TrialProtocol& protocol : {ShakeProtocol(), Gravity6Protocol()}) {
+    TrialRequest r = CylinderRequest(protocol);
+    r.trajectory.rate_hz = 1.0 / r.solver.time_step_s;
+    r.trajectory.max_samples = 100000;
+    const TrialResult ours = RunTrial(r);
+    r.solver.bullet_iterations = true;
+    const TrialResult bullets = RunTrial(r);
+    SCOPED_TRACE(protocol.name);
+    EXPECT_GT(ours.trajectory.samples.size(), 400u);
+    EXPECT_EQ(ours.outcome, Outcome::kHeld) << ours.reason;
+    ExpectIdentical(ours, bullets);
+  }
+}
+
 // ... also when trials run concurrently on other threads sharing the templates.
 TEST(TrialDeterminismTest, ConcurrentTrialsMatchASequentialOne) {
   const TrialRequest r = CylinderRequest();

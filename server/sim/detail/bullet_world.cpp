@@ -3,6 +3,7 @@
 
 #include "server/sim/detail/contact_materials.h"
 #include "server/sim/detail/hand_rig.h"
+#include "server/sim/detail/joint_space_solver.h"
 #include "server/sim/detail/object_shape.h"
 #include "server/sim/detail/solver_info.h"
 
@@ -19,13 +20,18 @@ btDefaultCollisionConstructionInfo SmallPools() {
   return pools;
 }
 
+std::unique_ptr<btMultiBodyConstraintSolver> MakeSolver(const SolverSettings& settings) {
+  if (settings.bullet_iterations) return std::make_unique<btMultiBodyConstraintSolver>();
+  return std::make_unique<JointSpaceSolver>();
+}
+
 }  // namespace
 
 BulletWorld::BulletWorld(const SolverSettings& settings)
     : configuration(std::make_unique<btDefaultCollisionConfiguration>(SmallPools())),
       dispatcher(std::make_unique<btCollisionDispatcher>(configuration.get())),
       broadphase(std::make_unique<btDbvtBroadphase>()),
-      solver(std::make_unique<btMultiBodyConstraintSolver>()),
+      solver(MakeSolver(settings)),
       world(std::make_unique<btMultiBodyDynamicsWorld>(dispatcher.get(), broadphase.get(),
                                                        solver.get(), configuration.get())) {
   narrow_phases.RegisterOn(dispatcher.get());

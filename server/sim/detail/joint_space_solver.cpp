@@ -1,0 +1,288 @@
+// graspd/server/sim/detail/joint_space_solver.cpp
+//
+// Compiled with -ffp-contract=off (CMakeLists.txt): Debian builds Bullet for plain x86-64, without
+// fused multiply-adds, and the bit-identity with its solver needs the same roundings here.
+#include "server/sim/detail/joint_space_solver.h"
+
+#include <cmath>
+#include <vector>
+
+namespace graspd::sim::detail {
+
+namespace {
+
+// One body's side of a row: the entries it spans and where its velocity changes accumulate.
+struct Side {
+  btMultiBody* body = nullptr;          // a multibody side, or
+  btSolverBody* solver_body = nullptr;  // a rigid body's (or none: a fixed side)
+  int first = 0;                        // the first entry a multibody side reads and writes
+  int end = 0;                          // 6 + its dofs
+  const btScalar* jacobian = nullptr;   // the row's entries for this side
+  const btScalar* response = nullptr;   // its velocity change per unit impulse
+  btScalar* accumulated = nullptr;      // the solver's velocity change of the body so far
+  btScalar* body_delta = nullptr;       // the multibody's own copy of it
+};
+
+// Entries 0-5 of a multibody's rows are its base's velocities, which impulses do not change
+// when the base is fixed, static or kinematic (see the header).
+int FirstMovingEntry(const btMultiBody& body) {
+  return body.isBaseStaticOrKinematic() ? 6 : 0;
+}
+
+Side MultiBodySide(btMultiBody* body, btMultiBodyJacobianData& data, int jacobian_index,
+                   int velocity_index) {
+  Side s;
+  s.body = body;
+  s.first = FirstMovingEntry(*body);
+  s.end = body->getNumDofs() + 6;
+  s.jacobian = &data.m_jacobians[jacobian_index];
+  s.response = &data.m_deltaVelocitiesUnitImpulse[jacobian_index];
+  s.accumulated = &data.m_deltaVelocities[velocity_index];
+  // Bullet hands out its delta-v buffer read-only but adds to it itself (applyDeltaVeeMultiDof2,
+  // which walks all 6 + n entries); the buffer is the multibody's own, non-const storage.
+  s.body_delta = const_cast<btScalar*>(body->getDeltaVelocityVector());
+  return s;
+}
+
+// The side's velocity change along the row (Bullet: J dv for a multibody, n.dv + (r x n).dw for
+// a rigid body).
+btScalar RowVelocity(const Side& s, const btVector3& normal, const btVector3& r_cross_n) {
+  btScalar v = 0.0;
+  if (s.body != nullptr) {
+    for (int i = s.first; i < s.end; ++i)
+      v += s.jacobian[i] * s.accumulated[i];
+  } else if (s.solver_body != nullptr) {
+    v += normal.dot(s.solver_body->internalGetDeltaLinearVelocity()) +
+         r_cross_n.dot(s.solver_body->internalGetDeltaAngularVelocity());
+  }
+  return v;
+}
+
+void ApplyImpulse(const Side& s, const btVector3& normal, const btVector3& angular,
+                  btScalar impulse) {
+  if (s.body != nullptr) {
+    for (int i = s.first; i < s.end; ++i) {
+      s.accumulated[i] += s.response[i] * impulse;
+      s.body_delta[i] += s.response[i] * impulse;
+    }
+  } else if (s.solver_body != nullptr) {
+    s.solver_body->internalApplyImpulse(normal * s.solver_body->internalGetInvMass(), angular,
+                                        impulse);
+  }
+}
+
+}  // namespace
+
+struct JointSpaceSolver::Row {
+  const btMultiBodySolverConstraint* c = nullptr;
+  Side a, b;
+
+  // The unclamped impulse change (Bullet: rhs - cfm * impulse - J dv / (J M^-1 J^T)).
+  btScalar UnclampedDelta() const {
+    btScalar delta = c->m_rhs - btScalar(c->m_appliedImpulse) * c->m_cfm;
+    const btScalar velocity_a = RowVelocity(a, c->m_contactNormal1, c->m_relpos1CrossNormal);
+    const btScalar velocity_b = RowVelocity(b, c->m_contactNormal2, c->m_relpos2CrossNormal);
+    delta -= velocity_a * c->m_jacDiagABInv;
+    delta -= velocity_b * c->m_jacDiagABInv;
+    return delta;
+  }
+  void Apply(btScalar delta) const {
+    ApplyImpulse(a, c->m_contactNormal1, c->m_angularComponentA, delta);
+    ApplyImpulse(b, c->m_contactNormal2, c->m_angularComponentB, delta);
+  }
+  void MarkVelocitiesChanged() const {
+    if (c->m_multiBodyA != nullptr) c->m_multiBodyA->setPosUpdated(false);
+    if (c->m_multiBodyB != nullptr) c->m_multiBodyB->setPosUpdated(false);
+  }
+  // Bullet's friction limits: the row's coefficient times the contact's normal impulse.
+  void SetFrictionLimits(btScalar normal_impulse) const {
+    auto& row = const_cast<btMultiBodySolverConstraint&>(*c);
+    row.m_lowerLimit = -(c->m_friction * normal_impulse);
+    row.m_upperLimit = c->m_friction * normal_impulse;
+  }
+
+  // Bullet's resolveSingleConstraintRowGeneric; returns the velocity change it made.
+  btScalar Resolve() const {
+    btScalar delta = UnclampedDelta();
+    const btScalar sum = btScalar(c->m_appliedImpulse) + delta;
+    if (sum < c->m_lowerLimit) {
+      delta = c->m_lowerLimit - c->m_appliedImpulse;
+      c->m_appliedImpulse = c->m_lowerLimit;
+    } else if (sum > c->m_upperLimit) {
+      delta = c->m_upperLimit - c->m_appliedImpulse;
+      c->m_appliedImpulse = c->m_upperLimit;
+    } else {
+      c->m_appliedImpulse = sum;
+    }
+    Apply(delta);
+    return delta / c->m_jacDiagABInv;
+  }
+};
+
+namespace {
+
+// Bullet's resolveConeFrictionConstraintRows: both lateral rows from the same velocities (Bullet
+// computes the second's first), then clipped to the friction cone.
+template <typename Row>
+btScalar ResolveCone(const Row& r1, const Row& r2) {
+  btScalar delta2 = r2.UnclampedDelta();
+  const btScalar sum2 = btScalar(r2.c->m_appliedImpulse) + delta2;
+  btScalar delta1 = r1.UnclampedDelta();
+  const btScalar sum1 = btScalar(r1.c->m_appliedImpulse) + delta1;
+  const btMultiBodySolverConstraint& c1 = *r1.c;
+  const btMultiBodySolverConstraint& c2 = *r2.c;
+  // Outside the cone (the limits are -mu times the normal impulse): Bullet's clipping, each
+  // component to its share of the circle, by the angle of the pair.
+  if (sum1 * sum1 + sum2 * sum2 >= c1.m_lowerLimit * c2.m_lowerLimit) {
+    const btScalar angle = std::atan2(sum1, sum2);
+    const btScalar clip1 = std::fabs(c1.m_lowerLimit * std::sin(angle));
+    const btScalar clip2 = std::fabs(c2.m_lowerLimit * std::cos(angle));
+    const auto clip = [](const btMultiBodySolverConstraint& c, btScalar sum, btScalar limit,
+                         btScalar& delta) {
+      if (sum < -limit) {
+        delta = -limit - c.m_appliedImpulse;
+        c.m_appliedImpulse = -limit;
+      } else if (sum > limit) {
+        delta = limit - c.m_appliedImpulse;
+        c.m_appliedImpulse = limit;
+      } else {
+        c.m_appliedImpulse = sum;
+      }
+    };
+    clip(c1, sum1, clip1, delta1);
+    clip(c2, sum2, clip2, delta2);
+  } else {
+    c1.m_appliedImpulse = sum1;
+    c2.m_appliedImpulse = sum2;
+  }
+  r1.Apply(delta1);
+  r2.Apply(delta2);
+  return delta1 / c1.m_jacDiagABInv + delta2 / c2.m_jacDiagABInv;
+}
+
+}  // namespace
+
+struct JointSpaceSolver::Rows {
+  std::vector<Row> non_contact, normal, spinning, rolling, lateral;
+};
+
+JointSpaceSolver::JointSpaceSolver() : rows_(std::make_unique<Rows>()) {}
+JointSpaceSolver::~JointSpaceSolver() = default;
+
+JointSpaceSolver::Row JointSpaceSolver::MakeRow(const btMultiBodySolverConstraint& c) {
+  Row row;
+  row.c = &c;
+  if (c.m_multiBodyA != nullptr) {
+    row.a = MultiBodySide(c.m_multiBodyA, m_data, c.m_jacAindex, c.m_deltaVelAindex);
+  } else if (c.m_solverBodyIdA >= 0) {
+    row.a.solver_body = &m_tmpSolverBodyPool[c.m_solverBodyIdA];
+  }
+  if (c.m_multiBodyB != nullptr) {
+    row.b = MultiBodySide(c.m_multiBodyB, m_data, c.m_jacBindex, c.m_deltaVelBindex);
+  } else if (c.m_solverBodyIdB >= 0) {
+    row.b.solver_body = &m_tmpSolverBodyPool[c.m_solverBodyIdB];
+  }
+  return row;
+}
+
+btScalar JointSpaceSolver::solveGroupCacheFriendlySetup(
+    btCollisionObject** bodies, int num_bodies, btPersistentManifold** manifolds, int num_manifolds,
+    btTypedConstraint** constraints, int num_constraints, const btContactSolverInfo& info,
+    btIDebugDraw* debug) {
+  const btScalar result = btMultiBodyConstraintSolver::solveGroupCacheFriendlySetup(
+      bodies, num_bodies, manifolds, num_manifolds, constraints, num_constraints, info, debug);
+  // Bullet's row arrays and pools stay put from here to the end of the step's sweeps.
+  const auto collect = [this](const btMultiBodyConstraintArray& from, std::vector<Row>& to) {
+    to.clear();
+    for (int j = 0; j < from.size(); ++j)
+      to.push_back(MakeRow(from[j]));
+  };
+  collect(m_multiBodyNonContactConstraints, rows_->non_contact);
+  collect(m_multiBodyNormalContactConstraints, rows_->normal);
+  collect(m_multiBodySpinningFrictionContactConstraints, rows_->spinning);
+  collect(m_multiBodyTorsionalFrictionContactConstraints, rows_->rolling);
+  collect(m_multiBodyFrictionContactConstraints, rows_->lateral);
+  return result;
+}
+
+btScalar JointSpaceSolver::solveSingleIteration(int iteration, btCollisionObject** bodies,
+                                                int num_bodies, btPersistentManifold** manifolds,
+                                                int num_manifolds, btTypedConstraint** constraints,
+                                                int num_constraints,
+                                                const btContactSolverInfo& info,
+                                                btIDebugDraw* debug) {
+  // Rigid-body rows (none in graspd's worlds, whose hand is a multibody): Bullet's own code.
+  btScalar residual = btSequentialImpulseConstraintSolver::solveSingleIteration(
+      iteration, bodies, num_bodies, manifolds, num_manifolds, constraints, num_constraints, info,
+      debug);
+  const auto track = [&residual](btScalar r) { residual = btMax(residual, r * r); };
+
+  // Motors, limits, gears: swept forwards and backwards in turn.
+  btScalar non_contact = 0.0;
+  const std::vector<Row>& joints = rows_->non_contact;
+  const int n = static_cast<int>(joints.size());
+  for (int inner = 0; inner < info.m_numNonContactInnerIterations; ++inner) {
+    non_contact = 0.0;
+    for (int j = 0; j < n; ++j) {
+      const Row& row = joints[static_cast<std::size_t>((iteration & 1) != 0 ? j : n - 1 - j)];
+      const btScalar r = row.Resolve();
+      non_contact = btMax(non_contact, r * r);
+      row.MarkVelocitiesChanged();
+    }
+  }
+  residual = btMax(residual, non_contact);
+
+  const bool contacts = iteration < info.m_numIterations;
+  for (const Row& row : rows_->normal) {
+    track(contacts ? row.Resolve() : btScalar(0));
+    row.MarkVelocitiesChanged();
+  }
+  if (!contacts) return residual;
+
+  const auto normal_impulse = [this](const Row& row) {
+    return btScalar(
+        rows_->normal[static_cast<std::size_t>(row.c->m_frictionIndex)].c->m_appliedImpulse);
+  };
+  const bool cone = (info.m_solverMode & SOLVER_USE_2_FRICTION_DIRECTIONS) != 0 &&
+                    (info.m_solverMode & SOLVER_DISABLE_IMPLICIT_CONE_FRICTION) == 0;
+  if (cone) {
+    for (const Row& row : rows_->spinning) {
+      const btScalar impulse = normal_impulse(row);
+      if (impulse > 0.0) {
+        row.SetFrictionLimits(impulse);
+        track(row.Resolve());
+        row.MarkVelocitiesChanged();
+      }
+    }
+    // Rolling friction rows, then the lateral ones, come in pairs solved on their cone.
+    for (const std::vector<Row>* pairs : {&rows_->rolling, &rows_->lateral}) {
+      const bool rolling = pairs == &rows_->rolling;
+      for (std::size_t j = 0; j + 1 < pairs->size(); j += 2) {
+        const Row& r1 = (*pairs)[j];
+        const Row& r2 = (*pairs)[j + 1];
+        const btScalar impulse = normal_impulse(r1);
+        // Bullet skips a rolling pair without normal impulse; lateral pairs always run.
+        if (r1.c->m_frictionIndex != r2.c->m_frictionIndex || (rolling && !(impulse > 0.0))) {
+          continue;
+        }
+        r1.SetFrictionLimits(impulse);
+        r2.SetFrictionLimits(impulse);
+        track(ResolveCone(r1, r2));
+        r1.MarkVelocitiesChanged();
+        r2.MarkVelocitiesChanged();
+      }
+    }
+  } else {
+    for (const Row& row : rows_->lateral) {
+      const btScalar impulse = normal_impulse(row);
+      if (impulse > 0.0) {
+        row.SetFrictionLimits(impulse);
+        track(row.Resolve());
+        row.MarkVelocitiesChanged();
+      }
+    }
+  }
+  return residual;
+}
+
+}  // namespace graspd::sim::detail
