@@ -181,6 +181,8 @@ std::shared_ptr<const ExpressionSurface> ExpressionSurface::Create(
                    "expression surface: the name must have 1 to 128 characters");
   GRASPD_CHECK_ARG(limits.grid_points >= 2 && limits.grid_points <= 1025,
                    "ExpressionLimits.grid_points must be in [2, 1025]");
+  GRASPD_CHECK_ARG(limits.scattered_points >= 0 && limits.scattered_points <= 1'000'000,
+                   "ExpressionLimits.scattered_points must be in [0, 1000000]");
   const std::string head = "expression surface \"" + spec.name + "\": ";
   GRASPD_CHECK_ARG(spec.parameters.size() <= limits.max_parameters,
                    head + std::to_string(spec.parameters.size()) + " parameters, more than " +
@@ -232,26 +234,38 @@ std::shared_ptr<const ExpressionSurface> ExpressionSurface::Create(
                          " values (a comma separates expressions); give exactly one");
   }
 
-  // Finite on a grid, and of a sane size.
-  const int n = limits.grid_points;
+  // Finite, and of a sane size, on a grid (edges and corners included) and on scattered points
+  // between its rows, where a grid alone can miss a spike: "(abs(sin(16*pi*s)) > 0.5) ? 1e4 : 0"
+  // is 0 at every s = i/16 and 10 km wide between them.
   Aabb box;
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) {
-      const double s = static_cast<double>(i) / (n - 1), t = static_cast<double>(j) / (n - 1);
-      const Eigen::Vector3d p = probe->Evaluate(s, t);
-      for (std::size_t k = 0; k < 3; ++k) {
-        const double v = p[static_cast<Eigen::Index>(k)];
-        GRASPD_CHECK_ARG(std::isfinite(v), Where(spec, k) + "is not finite (" + FormatNumber(v) +
-                                               ") at (s, t) = (" + FormatNumber(s) + ", " +
-                                               FormatNumber(t) + ")");
-        GRASPD_CHECK_ARG(
-            std::abs(v) <= limits.max_abs_coordinate_m,
-            Where(spec, k) + "is " + FormatNumber(v) + " m at (s, t) = (" + FormatNumber(s) + ", " +
-                FormatNumber(t) +
-                "), beyond max_abs_coordinate_m = " + FormatNumber(limits.max_abs_coordinate_m));
-      }
-      box.Extend(p);
+  const auto check = [&](double s, double t) {
+    const Eigen::Vector3d p = probe->Evaluate(s, t);
+    for (std::size_t k = 0; k < 3; ++k) {
+      const double v = p[static_cast<Eigen::Index>(k)];
+      GRASPD_CHECK_ARG(std::isfinite(v), Where(spec, k) + "is not finite (" + FormatNumber(v) +
+                                             ") at (s, t) = (" + FormatNumber(s) + ", " +
+                                             FormatNumber(t) + ")");
+      GRASPD_CHECK_ARG(
+          std::abs(v) <= limits.max_abs_coordinate_m,
+          Where(spec, k) + "is " + FormatNumber(v) + " m at (s, t) = (" + FormatNumber(s) + ", " +
+              FormatNumber(t) +
+              "), beyond max_abs_coordinate_m = " + FormatNumber(limits.max_abs_coordinate_m));
     }
+    box.Extend(p);
+  };
+  const int n = limits.grid_points;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j)
+      check(static_cast<double>(i) / (n - 1), static_cast<double>(j) / (n - 1));
+  }
+  // The R2 sequence (Roberts 2018): steps of 1/g and 1/g^2, g the plastic number, fill the
+  // square evenly at every count and share no period with any grid of rational spacing.
+  constexpr double kPlastic = 1.324717957244746;
+  double s_r2 = 0.5, t_r2 = 0.5;
+  for (int i = 0; i < limits.scattered_points; ++i) {
+    s_r2 = std::fmod(s_r2 + 1.0 / kPlastic, 1.0);
+    t_r2 = std::fmod(t_r2 + 1.0 / (kPlastic * kPlastic), 1.0);
+    check(s_r2, t_r2);
   }
   const double extent = box.extent().maxCoeff();
   GRASPD_CHECK_ARG(extent <= limits.max_extent_m,

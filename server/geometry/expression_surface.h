@@ -14,9 +14,11 @@
 //    s, t, pi or a function name; values finite and |value| <= 1e6;
 //  * parse errors (muparser's message with the position), unknown variables or functions
 //    (named), more than one result ("s, t"), assignment ("s = 1");
-//  * a value that is NaN or infinite at any point of a (grid_points x grid_points) grid over
-//    [0, 1]^2 (its (s, t) is named), e.g. "1/0" or "sqrt(-1)";
-//  * a bounding box larger than max_extent_m or, unless constant, smaller than min_extent_m.
+//  * a value that is NaN or infinite, or beyond max_abs_coordinate_m, at any point of a
+//    (grid_points x grid_points) grid over [0, 1]^2 or of scattered_points quasi-random points
+//    between its rows (its (s, t) is named), e.g. "1/0" or "sqrt(-1)";
+//  * a bounding box of those points larger than max_extent_m or, unless constant, smaller
+//    than min_extent_m. ParametricObject checks its tessellation's size again.
 // Later evaluations at other (s, t) may still meet NaN (e.g. sqrt(s - 0.51)); every consumer
 // in graspd (integrals, tessellation, ParametricObject) checks what it computes and throws.
 //
@@ -51,7 +53,8 @@ struct ExpressionLimits {
   double max_extent_m = 10.0;  // Table 1's plane spans 7 m; a hand grasps 0.3 m at most
   double min_extent_m = 1e-4;  // constant surfaces (a particle) are allowed regardless
   double max_abs_coordinate_m = 100.0;
-  int grid_points = 17;  // validation grid per direction, >= 2
+  int grid_points = 17;         // validation grid per direction, >= 2
+  int scattered_points = 4096;  // and quasi-random points between the grid's rows
 };
 
 class ExpressionSurface final : public ParametricSurface {

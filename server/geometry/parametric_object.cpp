@@ -6,6 +6,7 @@
 
 #include "server/common/check.h"
 #include "server/geometry/bounding_volumes.h"
+#include "server/geometry/detail/text.h"
 #include "server/geometry/mesh_validation.h"
 #include "server/geometry/seeded_random.h"
 
@@ -76,6 +77,8 @@ std::shared_ptr<const ParametricObject> ParametricObject::Create(
                    "ParametricObjectOptions.area_table_cells must be in [1, 1024]");
   GRASPD_CHECK_ARG(options.planning_max_triangles >= 32,
                    "ParametricObjectOptions.planning_max_triangles must be at least 32");
+  GRASPD_CHECK_ARG(options.max_extent_m > 0.0,
+                   "ParametricObjectOptions.max_extent_m must be positive");
   const ParametricSurface& h = *surface;
   Parts parts;
 
@@ -93,6 +96,14 @@ std::shared_ptr<const ParametricObject> ParametricObject::Create(
   const int n = options.tessellation_cells;
   parts.tessellation = TessellateSurface(h, n, n);
   parts.summary.bounding_box = ComputeAabb(parts.tessellation.mesh.vertices);
+  // The surface's own checks sample it more coarsely than this (an expression's, say): what the
+  // tessellation finds is what planning and simulation will meet.
+  const double extent = parts.summary.bounding_box.extent().maxCoeff();
+  GRASPD_CHECK_ARG(extent <= options.max_extent_m,
+                   "surface \"" + h.name() + "\" is " + detail::FormatNumber(extent) +
+                       " m across where it is tessellated (largest bounding-box side), more "
+                       "than max_extent_m = " +
+                       detail::FormatNumber(options.max_extent_m) + " m");
   parts.summary.bounding_sphere = ComputeBoundingSphere(parts.tessellation.mesh.vertices);
   if (h.closure() != SurfaceClosure::kPoint) {
     parts.bvh = std::make_unique<TriangleBvh>(parts.tessellation.mesh);

@@ -41,13 +41,15 @@ struct ParametricObjectOptions {
   QuadratureOptions quadrature{32, 5};
   int area_table_cells = 64;
   std::size_t planning_max_triangles = 4096;
+  double max_extent_m = 10.0;  // the tessellation's largest bounding-box side (as ExpressionLimits)
 };
 
 class ParametricObject final : public ObjectModel {
  public:
   // @throws std::invalid_argument if the surface is null, not finite somewhere the integrals
   //         or the tessellation look, a closed surface does not tessellate into a closed
-  //         manifold (e.g. it pinches itself), or the options are out of range.
+  //         manifold (e.g. it pinches itself), its tessellation is more than max_extent_m
+  //         across, or the options are out of range.
   static std::shared_ptr<const ParametricObject> Create(
       std::shared_ptr<const ParametricSurface> surface,
       const ParametricObjectOptions& options = {});

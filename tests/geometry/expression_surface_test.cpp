@@ -6,6 +6,7 @@
 
 #include <thread>
 
+#include "server/geometry/parametric_object.h"
 #include "server/geometry/surface_library.h"
 
 namespace graspd::geometry {
@@ -128,6 +129,30 @@ TEST(ExpressionSurface, AbsurdSizesAreRefused) {
   EXPECT_TRUE(Contains(far, "max_abs_coordinate_m")) << far;
   const std::string small = ErrorOf(Spec("1e-6*s", "1e-6*t", "0"));
   EXPECT_TRUE(Contains(small, "less than min_extent_m")) << small;
+}
+
+// A spike between the validation grid's rows is found by the scattered points: this one is 0 at
+// every s = i/16 and 10 km out in between (the audit's case). With the scattered points off, the
+// 17-point grid alone passes it, and the object built on it refuses its tessellation instead.
+TEST(ExpressionSurface, SpikesBetweenTheGridRowsAreFound) {
+  const ExpressionSurfaceSpec spiky =
+      Spec("0.04*sin(pi*s)*cos(2*pi*t) + (abs(sin(16*pi*s)) > 0.5 ? 1e4*sin(pi*s) : 0)",
+           "0.04*sin(pi*s)*sin(2*pi*t)", "0.04*cos(pi*s)");
+  const std::string e = ErrorOf(spiky);
+  EXPECT_TRUE(Contains(e, "beyond max_abs_coordinate_m = 100")) << e;
+
+  ExpressionSurfaceSpec tall = spiky;  // 50 m: within the coordinate limit, not the extent's
+  tall.hx = "0.04*sin(pi*s)*cos(2*pi*t) + (abs(sin(16*pi*s)) > 0.5 ? 50*sin(pi*s) : 0)";
+  EXPECT_TRUE(Contains(ErrorOf(tall), "more than max_extent_m = 10")) << ErrorOf(tall);
+  const ExpressionLimits grid_only{.scattered_points = 0};
+  ASSERT_EQ(ErrorOf(tall, grid_only), "no throw");
+  try {
+    ParametricObject::Create(ExpressionSurface::Create(tall, grid_only));
+    ADD_FAILURE() << "the tessellation of a 50 m spike was accepted";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_TRUE(Contains(error.what(), "where it is tessellated")) << error.what();
+    EXPECT_TRUE(Contains(error.what(), "max_extent_m = 10")) << error.what();
+  }
 }
 
 // Assignment, several results, strings, empty text, bad and reserved parameter names.

@@ -220,13 +220,14 @@ TEST(ObjectModel, ExpressionObjects) {
   const auto object =
       ParametricObject::Create(ExpressionSurface::Create(torus), {.quadrature = {16, 6}});
   EXPECT_NEAR(object->volume_m3(), 2 * kPi * kPi * 0.05 * 0.015 * 0.015, 1e-9);
-  // NaN only for |s - 0.52| < 0.01, between the validation grid's lines at 1/2 and 9/16.
+  // NaN only for |s - 0.52| < 0.01, between the validation grid's lines at 1/2 and 9/16 (the
+  // expression's scattered points find it, so they are off here: the object must find it too).
   ExpressionSurfaceSpec hidden;
   hidden.hx = "s + 0*sqrt((s - 0.52)^2 - 0.0001)";
   hidden.hy = "t";
   hidden.hz = "s*t";
   try {
-    ParametricObject::Create(ExpressionSurface::Create(hidden));
+    ParametricObject::Create(ExpressionSurface::Create(hidden, {.scattered_points = 0}));
     FAIL() << "no throw";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("is not finite at (s, t)"), std::string::npos) << e.what();
