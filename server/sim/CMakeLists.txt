@@ -22,6 +22,7 @@ graspd_library(graspd_sim
     detail/bullet_world.cpp
     detail/cylinder_cylinder_collision.cpp
     detail/hand_rig.cpp
+    detail/joint_space_contacts.cpp
     detail/joint_space_solver.cpp
     detail/narrow_phase_manifold.cpp
     detail/object_shape.cpp

@@ -9,37 +9,41 @@
 // under shake, a box under gravity6, a capsule under tug - against 1 kHz with 100 iterations as
 // the reference). Measured with graspd's exact box/cylinder and cylinder/cylinder contacts
 // (detail/narrow_phases.h), the torsional friction trial.h documents (contact_materials.h) and
-// contact warm starting at 0.5 (below), on the shared development machine (CPU time, quiet but
-// noisy):
+// contact warm starting at 0.5 (below) and graspd's solver rows and sweeps
+// (detail/joint_space_solver.h), on the shared development machine (CPU time, quiet but noisy):
 //     setting        agree   mean / max |slip - reference|   us per step
-//     240 Hz x 8     9/9       1.7 / 6.0 mm                    34
-//     240 Hz x 12    9/9       0.7 / 2.3 mm                    36      <- default
-//     240 Hz x 20    9/9       1.2 / 4.6 mm                    49
-//     240 Hz x 30    9/9       1.4 / 5.5 mm                    63
-//     1 kHz x 8      9/9       1.1 / 7.2 mm                    35 (4.2x the steps)
-//     1 kHz x 20     9/9       0.3 / 1.0 mm                    50
+//     240 Hz x 8     9/9       2.4 / 8.0 mm                    29
+//     240 Hz x 12    9/9       0.9 / 4.3 mm                    31      <- default
+//     240 Hz x 20    9/9       1.5 / 6.7 mm                    39
+//     240 Hz x 30    9/9       1.6 / 5.5 mm                    51
+//     1 kHz x 8      9/9       1.3 / 9.2 mm                    30 (4.2x the steps)
+//     1 kHz x 20     9/9       0.2 / 1.0 mm                    41
 // The largest errors are the borderline case (mu 0.1 under a 5 g shake: the reference slips
-// 15 mm, 240 Hz x 12 17 mm). Without warm starting 240 Hz x 12 agreed on 8 of 9 (2.3 / 14 mm:
-// it held that case within 0.4 mm), and before graspd's contacts, with Bullet's GJK on the
-// curved shapes, the mean errors were 5-6 mm at 240 Hz. Hence:
+// 13 mm, 240 Hz x 12 17 mm). The slips of such sliding cases are sensitive to rounding: with
+// Bullet's own rows, equal to graspd's up to rounding, the same table read 0.7 / 2.3 mm for
+// 240 Hz x 12 (the comparisons below were measured that way). Without warm starting 240 Hz x
+// 12 agreed on 8 of 9 (2.3 / 14 mm: it held that case within 0.4 mm), and before graspd's
+// contacts, with Bullet's GJK on the curved shapes, the mean errors were 5-6 mm at 240 Hz.
+// Hence:
 //  * time_step_s = 1/240 s: the coarsest the brief allows, a quarter of the 1 kHz cost; use
 //    1e-3 for borderline grasps.
-//  * solver_iterations = 12: fewer (8) save 5-8 % of the step but double the errors, and two
+//  * solver_iterations = 12: fewer (8) save about 5 % of the step but double the errors, and two
 //    tests fail with them (tests/sim/trial_physics_test.cpp: the TorqueSwitch breakaway;
 //    tests/plugins/servo_closed_loop_test.cpp); more buy no accuracy at 240 Hz. The
 //    drives' reflected rotor inertia (hand_articulation.h) is what makes so few enough:
 //    without it the same squeeze needed more than 30. residual_threshold ends a step's sweeps
 //    early once the largest squared velocity change of a row is below it (1e-9 (m/s)^2); in
 //    a squeeze that never happens (1e-8 and 1e-7 changed no trial's time).
-//  * warmstarting_factor = 0.5: each multibody contact row starts from this share of its
-//    impulse in the last step (detail/solver_info.h: SOLVER_USE_ARTICULATED_WARMSTARTING;
+//  * warmstarting_factor = 0.5: each multibody contact's normal row starts from this share of
+//    its impulse in the last step (detail/solver_info.h: SOLVER_USE_ARTICULATED_WARMSTARTING;
 //    Bullet has it off by default, "it has issues gaining energy"). It brought 240 Hz x 12
-//    from 8/9 and 2.3 / 14 mm to the table's 9/9 and 0.7 / 2.3 mm, and the campaign
+//    from 8/9 and 2.3 / 14 mm to 9/9 and 0.7 / 2.3 mm, and the campaign
 //    (tests/sim/campaign_test.cpp) from 133 to 138 of 230 held, for no time. Bullet's 0.85
 //    gains energy indeed: the cylinder held in a power grasp kept buzzing at 2-9 mm/s
 //    relative to the palm and never counted as stable (1.45 / 5.2 mm in the table); 0.3
 //    converges less (1.3 / 5.1 mm). 0 turns it off (the servo world's default,
-//    servo_world.h). Motor, limit and gear rows always start from zero.
+//    servo_world.h). Motor, limit and gear rows start from the same share of their last
+//    impulses (Bullet's btMultiBodyConstraintSolver::convertContacts).
 //  * erp = 0.2 for contacts and joint limits (Bullet's default: penetration is corrected over
 //    ~5 steps; higher values inject energy into the three-finger squeeze), cfm = 0.
 //  * coupling_erp = 0.8: the effective error reduction of the distal = proximal / 3 gear
@@ -103,9 +107,11 @@ struct SolverSettings {
   double cfm = 0.0;
   double coupling_erp = 0.8;
   double warmstarting_factor = 0.5;  // of the last step's contact impulses
-  // Bullet's own solver sweeps instead of graspd's, which skip the hand's base entries and
-  // give bit-identical results faster (detail/joint_space_solver.h): for the test of that.
-  bool bullet_iterations = false;
+  // Which code solves the constraints (detail/joint_space_solver.h): graspd's contact rows and
+  // sweeps, equal to Bullet's up to rounding and faster; graspd's sweeps on Bullet's rows,
+  // bit-identical to Bullet; or Bullet's own solver. The tests compare them.
+  enum class Code { kGraspd, kGraspdSweeps, kBullet };
+  Code code = Code::kGraspd;
 };
 
 struct HandDriveSettings {

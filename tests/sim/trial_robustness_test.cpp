@@ -3,6 +3,7 @@
 // bit-identical repetition.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <thread>
@@ -112,13 +113,55 @@ TEST(TrialDeterminismTest, JointSpaceSweepsMatchBulletsBitForBit) {
     TrialRequest r = CylinderRequest(protocol);
     r.trajectory.rate_hz = 1.0 / r.solver.time_step_s;
     r.trajectory.max_samples = 100000;
+    r.solver.code = SolverSettings::Code::kGraspdSweeps;
     const TrialResult ours = RunTrial(r);
-    r.solver.bullet_iterations = true;
+    r.solver.code = SolverSettings::Code::kBullet;
     const TrialResult bullets = RunTrial(r);
     SCOPED_TRACE(protocol.name);
     EXPECT_GT(ours.trajectory.samples.size(), 400u);
     EXPECT_EQ(ours.outcome, Outcome::kHeld) << ours.reason;
     ExpectIdentical(ours, bullets);
+  }
+}
+
+// graspd's contact rows (joint_space_contacts.cpp) equal Bullet's up to rounding: through four
+// protocols the trials end alike, and the object and joints follow Bullet's to well under what
+// a trial resolves. The rounding stays at 1e-11 m while nothing moves the palm (gravity6); it
+// grows to ~0.02 mm where a held grasp creeps (contact points coming and going at their reach
+// and the worm's ratchet decide on thresholds), as it would between two Bullet builds.
+TEST(TrialDeterminismTest, JointSpaceRowsFollowBulletsTrials) {
+  for (const TrialProtocol& protocol :
+       {LiftProtocol(), ShakeProtocol(), Gravity6Protocol(), TugProtocol()}) {
+    TrialRequest r = CylinderRequest(protocol);
+    r.trajectory.rate_hz = 1.0 / r.solver.time_step_s;
+    r.trajectory.max_samples = 100000;
+    const TrialResult ours = RunTrial(r);
+    r.solver.code = SolverSettings::Code::kBullet;
+    const TrialResult bullets = RunTrial(r);
+    SCOPED_TRACE(protocol.name);
+    EXPECT_EQ(ours.outcome, bullets.outcome) << ours.reason << " / " << bullets.reason;
+    EXPECT_EQ(ours.steps, bullets.steps);
+    EXPECT_NEAR(ours.metrics.slip_distance_m, bullets.metrics.slip_distance_m, 1e-5);
+    EXPECT_NEAR(ours.metrics.slip_rotation_rad, bullets.metrics.slip_rotation_rad, 1e-4);
+    ASSERT_EQ(ours.trajectory.samples.size(), bullets.trajectory.samples.size());
+    double worst_m = 0.0, worst_rad = 0.0, worst_joint_rad = 0.0;
+    for (std::size_t i = 0; i < ours.trajectory.samples.size(); ++i) {
+      const TrajectorySample& a = ours.trajectory.samples[i];
+      const TrajectorySample& b = bullets.trajectory.samples[i];
+      worst_m = std::max(worst_m, (a.p_WO - b.p_WO).norm());
+      worst_rad = std::max(worst_rad, a.q_WO.angularDistance(b.q_WO));
+      for (std::size_t k = 0; k < 3; ++k) {
+        worst_joint_rad =
+            std::max({worst_joint_rad, std::abs(a.proximal_rad[k] - b.proximal_rad[k]),
+                      std::abs(a.distal_rad[k] - b.distal_rad[k])});
+      }
+    }
+    EXPECT_LT(worst_m, 1e-4);
+    EXPECT_LT(worst_rad, 1e-3);
+    EXPECT_LT(worst_joint_rad, 5e-3);
+    if (protocol.name == "gravity6") {
+      EXPECT_LT(worst_m, 1e-9);
+    }
   }
 }
 

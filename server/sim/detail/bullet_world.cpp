@@ -21,8 +21,15 @@ btDefaultCollisionConstructionInfo SmallPools() {
 }
 
 std::unique_ptr<btMultiBodyConstraintSolver> MakeSolver(const SolverSettings& settings) {
-  if (settings.bullet_iterations) return std::make_unique<btMultiBodyConstraintSolver>();
-  return std::make_unique<JointSpaceSolver>();
+  switch (settings.code) {
+    case SolverSettings::Code::kBullet:
+      return std::make_unique<btMultiBodyConstraintSolver>();
+    case SolverSettings::Code::kGraspdSweeps:
+      return std::make_unique<JointSpaceSolver>(JointSpaceSolver::Code::kBulletRows);
+    case SolverSettings::Code::kGraspd:
+      break;
+  }
+  return std::make_unique<JointSpaceSolver>(JointSpaceSolver::Code::kGraspd);
 }
 
 }  // namespace

@@ -166,7 +166,7 @@ struct JointSpaceSolver::Rows {
   std::vector<Row> non_contact, normal, spinning, rolling, lateral;
 };
 
-JointSpaceSolver::JointSpaceSolver() : rows_(std::make_unique<Rows>()) {}
+JointSpaceSolver::JointSpaceSolver(Code code) : code_(code), rows_(std::make_unique<Rows>()) {}
 JointSpaceSolver::~JointSpaceSolver() = default;
 
 JointSpaceSolver::Row JointSpaceSolver::MakeRow(const btMultiBodySolverConstraint& c) {

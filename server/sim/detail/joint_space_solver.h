@@ -1,5 +1,10 @@
-// graspd/server/sim/detail/joint_space_solver.h: Bullet's multibody PGS sweeps, restricted to the
-// joint velocities of multibodies whose base does not move under impulses.
+// graspd/server/sim/detail/joint_space_solver.h: Bullet's multibody solver, its contact rows and
+// its PGS sweeps worked in the joint space of multibodies whose base impulses do not move.
+//
+// Two parts. The contact rows (joint_space_contacts.cpp, which says why) take each row's joint
+// response from the inverse joint-space mass matrix instead of an articulated-body pass per
+// row; they equal Bullet's up to rounding. The sweeps (below and joint_space_solver.cpp) skip
+// the base entries of every row; on the same rows they are bit-identical to Bullet's.
 //
 // Internal to server/sim (includes Bullet). Why. Bullet's btMultiBodyConstraintSolver gives every
 // multibody row 6 + n entries (the base's 6 velocities, then its n joints') and each sweep of each
@@ -10,10 +15,11 @@
 // base of a fixed, static or kinematic base, so those entries of every row's response stay 0 and
 // so do the accumulated changes. Skipping them adds and multiplies exact zeros less, so the
 // result is bit-identical to Bullet's (tests/sim/joint_space_solver_test.cpp runs the same
-// trials through both and compares every sample). Measured with bench/sim/sim_bench, Bullet's
-// sweeps and these alternated twice in one session: the cylinder lift at 240 Hz 36.1-36.2 ->
-// 40.0-41.8 trials/s (44.3 -> 38.5-40.2 us per step), the mustard bottle 45.2-45.9 -> 48.7-50.2.
-// The sweeps stay latency-bound (each row waits on the last one's velocity changes), so the
+// trials through both and compares every sample). Measured with bench/sim/sim_bench, builds
+// alternated twice in one session, cylinder lift at 240 Hz: Bullet 36.1-36.2 trials/s (44.3 us
+// per step); these sweeps 40.0-41.8 (38.5-40.2 us); and these rows 44.2-45.6 (35.4-36.4 us).
+// The mustard bottle, whose time goes to collision, 45.2-45.9 -> 48.7-50.2 -> 50.2-51.0. The
+// sweeps stay latency-bound (each row waits on the last one's velocity changes), so the
 // remaining cost per row is mostly its dependency chain, not the entries it reads.
 //
 // What is Bullet's and what is ours. solveSingleIteration below replays Bullet 3.24's
@@ -25,7 +31,9 @@
 // implicit friction cone Bullet's own clipping by atan2, sin and cos.
 #pragma once
 
+#include <array>
 #include <memory>
+#include <vector>
 
 #include "server/sim/detail/bullet.h"
 
@@ -33,10 +41,17 @@ namespace graspd::sim::detail {
 
 class JointSpaceSolver : public btMultiBodyConstraintSolver {
  public:
-  JointSpaceSolver();
+  enum class Code {
+    kGraspd,      // graspd's contact rows (joint_space_contacts.cpp) and sweeps
+    kBulletRows,  // Bullet's contact rows, graspd's sweeps: bit-identical to Bullet
+  };
+  explicit JointSpaceSolver(Code code = Code::kGraspd);
   ~JointSpaceSolver() override;
 
  protected:
+  // The contact rows (joint_space_contacts.cpp), then the joint rows by Bullet's code.
+  void convertContacts(btPersistentManifold** manifolds, int num_manifolds,
+                       const btContactSolverInfo& info) override;
   // Bullet's setup, then each row's two sides found once for the step's sweeps.
   btScalar solveGroupCacheFriendlySetup(btCollisionObject** bodies, int num_bodies,
                                         btPersistentManifold** manifolds, int num_manifolds,
@@ -52,7 +67,37 @@ class JointSpaceSolver : public btMultiBodyConstraintSolver {
   struct Row;   // a Bullet row and where its two sides' entries are
   struct Rows;  // the step's rows, by kind, in Bullet's order
   Row MakeRow(const btMultiBodySolverConstraint& c);
+
+  // Contact rows (joint_space_contacts.cpp).
+  struct ContactSide;
+  struct BodyResponse {
+    const btMultiBody* body = nullptr;
+    std::array<btScalar, 36> h_inv{};  // row-major n x n, n = the body's dofs
+  };
+  bool FastPathApplies(const btPersistentManifold& manifold, const btContactSolverInfo& info) const;
+  void ConvertHandContact(btPersistentManifold& manifold, const btContactSolverInfo& info);
+  btMultiBodySolverConstraint& NewRow(btMultiBodyConstraintArray& rows, const ContactSide& a,
+                                      const ContactSide& b, btManifoldPoint& cp);
+  void SetUpContactRow(btMultiBodySolverConstraint& row, const ContactSide& a, const ContactSide& b,
+                       const btVector3& direction, btManifoldPoint& cp, bool is_friction,
+                       const btContactSolverInfo& info);
+  void SetUpTorsionRow(btMultiBodySolverConstraint& row, const ContactSide& a, const ContactSide& b,
+                       const btVector3& axis, btScalar torsional_friction,
+                       const btContactSolverInfo& info);
+  // One side's Jacobian, response, normal and lever; returns its share of the row's effective
+  // inverse mass and adds its velocity along the row to relative_velocity.
+  btScalar SetUpSide(btMultiBodySolverConstraint& row, const ContactSide& side,
+                     const btVector3& direction, bool angular, btScalar& relative_velocity,
+                     const btContactSolverInfo& info);
+  void AllocateRowSide(btMultiBody* body, int& velocity_index, int& jacobian_index);
+  void FillRowSide(const ContactSide& side, const btVector3& direction, bool angular,
+                   int jacobian_index);
+  const btScalar* InverseMass(btMultiBody* body);  // H^-1, found once per body per solve
+
+  Code code_;
   std::unique_ptr<Rows> rows_;
+  std::vector<BodyResponse> responses_;
+  btAlignedObjectArray<btScalar> unit_force_, unit_response_;
 };
 
 }  // namespace graspd::sim::detail

@@ -5,10 +5,12 @@
 // 3.24 sources:
 //  * every hand row is a multibody row: contacts use m_erp2 (normal) and m_frictionERP, motors,
 //    limits and gears m_erp - all set to settings.erp;
-//  * SOLVER_USE_ARTICULATED_WARMSTARTING starts a multibody contact's normal and friction rows
-//    from warmstarting_factor times last step's impulses (m_articulatedWarmstartingFactor;
+//  * SOLVER_USE_ARTICULATED_WARMSTARTING starts a multibody contact's normal row from
+//    warmstarting_factor times last step's impulse, scaled by the ratio of the two steps'
+//    right-hand sides when they are within a factor of two of each other, else from zero; its
+//    lateral and torsional rows always start from zero (m_articulatedWarmstartingFactor;
 //    SOLVER_USE_WARMSTARTING alone only reaches rigid-rigid contacts, of which a trial has
-//    none); motor, limit and gear rows always start from zero;
+//    none); motor, limit and gear rows start from the factor times their last impulses;
 //  * the torsional (spinning) friction rows are only iterated with SOLVER_USE_2_FRICTION_
 //    DIRECTIONS and implicit cone friction (no SOLVER_DISABLE_IMPLICIT_CONE_FRICTION): without
 //    them Bullet would build those rows and never solve them (tests/sim/
