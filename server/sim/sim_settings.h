@@ -76,7 +76,8 @@
 //    closes it further when the object gives way. lock_torque_nm = 2: the most torque the
 //    locked worm of a closing finger resists, the finger's rated load (as proximal_torque_nm).
 //    tests/sim/campaign_test.cpp (230 lift trials, three styles and the power grasp) held
-//    138 / 139 / 138 objects with 2 / 5 / 20 N m, and at most one trial ended unstable (a link
+//    138 / 139 / 138 objects with 2 / 5 / 20 N m (with Bullet's solver rows; graspd's hold 139
+//    with 2 N m), and at most one trial ended unstable (a link
 //    20 mm inside a light or wedged object); without self-locking it held 75 (parallel 0 of
 //    60, three-point 8 of 66). Without it
 //    the finger yields at its clutch torque (0.75 N m): a fingertip grasp, which presses

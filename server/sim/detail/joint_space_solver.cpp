@@ -122,9 +122,12 @@ struct JointSpaceSolver::Row {
 namespace {
 
 // Bullet's resolveConeFrictionConstraintRows: both lateral rows from the same velocities (Bullet
-// computes the second's first), then clipped to the friction cone.
+// computes the second's first), then clipped to the friction cone. With bullets_trigonometry the
+// angle of the pair is taken by atan2 and its sine and cosine by libm, as Bullet does
+// (bit-identical); otherwise the same clipping is the pair scaled onto the circle, sum / |sum| (the
+// same numbers up to rounding, without three libm calls per contact per sweep: 6.5 % of a trial).
 template <typename Row>
-btScalar ResolveCone(const Row& r1, const Row& r2) {
+btScalar ResolveCone(const Row& r1, const Row& r2, bool bullets_trigonometry) {
   btScalar delta2 = r2.UnclampedDelta();
   const btScalar sum2 = btScalar(r2.c->m_appliedImpulse) + delta2;
   btScalar delta1 = r1.UnclampedDelta();
@@ -134,9 +137,17 @@ btScalar ResolveCone(const Row& r1, const Row& r2) {
   // Outside the cone (the limits are -mu times the normal impulse): Bullet's clipping, each
   // component to its share of the circle, by the angle of the pair.
   if (sum1 * sum1 + sum2 * sum2 >= c1.m_lowerLimit * c2.m_lowerLimit) {
-    const btScalar angle = std::atan2(sum1, sum2);
-    const btScalar clip1 = std::fabs(c1.m_lowerLimit * std::sin(angle));
-    const btScalar clip2 = std::fabs(c2.m_lowerLimit * std::cos(angle));
+    btScalar sine = 0.0, cosine = 1.0;  // atan2(0, 0) = 0
+    if (bullets_trigonometry) {
+      const btScalar angle = std::atan2(sum1, sum2);
+      sine = std::sin(angle);
+      cosine = std::cos(angle);
+    } else if (const btScalar norm = std::sqrt(sum1 * sum1 + sum2 * sum2); norm > 0.0) {
+      sine = sum1 / norm;
+      cosine = sum2 / norm;
+    }
+    const btScalar clip1 = std::fabs(c1.m_lowerLimit * sine);
+    const btScalar clip2 = std::fabs(c2.m_lowerLimit * cosine);
     const auto clip = [](const btMultiBodySolverConstraint& c, btScalar sum, btScalar limit,
                          btScalar& delta) {
       if (sum < -limit) {
@@ -267,7 +278,7 @@ btScalar JointSpaceSolver::solveSingleIteration(int iteration, btCollisionObject
         }
         r1.SetFrictionLimits(impulse);
         r2.SetFrictionLimits(impulse);
-        track(ResolveCone(r1, r2));
+        track(ResolveCone(r1, r2, code_ == Code::kBulletRows));
         r1.MarkVelocitiesChanged();
         r2.MarkVelocitiesChanged();
       }

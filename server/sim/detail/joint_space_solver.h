@@ -28,7 +28,9 @@
 // rows in Bullet's order, with its alternating sweep direction for the non-contact rows and its
 // friction limits from the normal impulses). Only the per-row arithmetic is graspd's, with
 // Bullet's formulas: the projected Gauss-Seidel update clamped to the row's limits, and for the
-// implicit friction cone Bullet's own clipping by atan2, sin and cos.
+// implicit friction cone Bullet's clipping of the pair onto the circle, by atan2, sin and cos
+// with Bullet's rows (Code::kBulletRows) and by the pair's length with graspd's (the same up to
+// rounding, without three libm calls per contact per sweep).
 #pragma once
 
 #include <array>
@@ -43,7 +45,8 @@ class JointSpaceSolver : public btMultiBodyConstraintSolver {
  public:
   enum class Code {
     kGraspd,      // graspd's contact rows (joint_space_contacts.cpp) and sweeps
-    kBulletRows,  // Bullet's contact rows, graspd's sweeps: bit-identical to Bullet
+    kBulletRows,  // Bullet's contact rows and cone clipping in graspd's sweeps: bit-identical
+                  // to Bullet
   };
   explicit JointSpaceSolver(Code code = Code::kGraspd);
   ~JointSpaceSolver() override;
