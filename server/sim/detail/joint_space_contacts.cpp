@@ -7,8 +7,9 @@
 // For a multibody whose base impulses do not move (graspd's fingers on a kinematic palm) that
 // pass is a linear map of J's joint entries alone: the inverse joint-space mass matrix H^-1. Here
 // H^-1 is found once per body per solve (n passes with unit forces, n = 2-3 joints) and each row's
-// response is H^-1 J. Everything else follows Bullet 3.24's btMultiBodyConstraintSolver
-// (convertMultiBodyContact, setupMultiBodyContactConstraint,
+// response is H^-1 J. The Jacobians come from one walk down the link's chain per contact point
+// (FindColumns) rather than one per row. Everything else follows Bullet 3.24's
+// btMultiBodyConstraintSolver (convertMultiBodyContact, setupMultiBodyContactConstraint,
 // setupMultiBodyTorsionalFrictionConstraint): the same rows in the same order with the same
 // right-hand sides, limits, friction directions and articulated warm start, so the sweeps
 // (joint_space_solver.cpp) see what they would see with Bullet's rows up to rounding
@@ -18,6 +19,7 @@
 // ERP/CFM/stiffness, rolling friction, friction anchors, cached friction directions) go to
 // Bullet's own code.
 #include <algorithm>
+#include <array>
 
 #include "server/sim/detail/joint_space_solver.h"
 
@@ -43,7 +45,40 @@ struct JointSpaceSolver::ContactSide {
   btRigidBody* rigid = nullptr;  // null when fixed
   const btVector3* point = nullptr;
   double sign = 1.0;
+  // For a multibody side, per joint: the point's world velocity (linear) and the link's world
+  // angular velocity (angular) per unit joint rate, on the point's chain (in_chain).
+  struct Columns {
+    std::array<btVector3, kMaxFastDofs> linear, angular;
+    std::array<bool, kMaxFastDofs> in_chain{};
+  } columns;
 };
+
+// The columns of a point on a link, found in one walk down its chain (Bullet's
+// fillConstraintJacobianMultiDof walks it again for each of the point's four rows): each joint's
+// axis a and the point's offset p from the link's centre of mass in the link's frame give its
+// velocity column a x p + b (b: the axis's bottom part) and angular column a, turned to world.
+void JointSpaceSolver::FindColumns(ContactSide& side) {
+  const btMultiBody& body = *side.body;
+  std::array<int, kMaxFastDofs> chain{};
+  int depth = 0;
+  for (int l = side.link; l != -1; l = body.getLink(l).m_parent)
+    chain[static_cast<std::size_t>(depth++)] = l;
+  side.columns.in_chain.fill(false);
+  btMatrix3x3 world_to_link(body.getWorldToBaseRot());
+  btVector3 p_local = world_to_link * (*side.point - body.getBasePos());
+  for (int d = depth - 1; d >= 0; --d) {
+    const btMultibodyLink& link = body.getLink(chain[static_cast<std::size_t>(d)]);
+    const btMatrix3x3 parent_to_link(link.m_cachedRotParentToThis);
+    world_to_link = parent_to_link * world_to_link;
+    p_local = parent_to_link * p_local - link.m_cachedRVector;
+    const auto dof = static_cast<std::size_t>(link.m_dofOffset);
+    const btVector3& axis = link.getAxisTop(0);
+    // v * M is M^T v: from the link's frame back to world.
+    side.columns.linear[dof] = (axis.cross(p_local) + link.getAxisBottom(0)) * world_to_link;
+    side.columns.angular[dof] = axis * world_to_link;
+    side.columns.in_chain[dof] = true;
+  }
+}
 
 const btScalar* JointSpaceSolver::InverseMass(btMultiBody* body) {
   for (const BodyResponse& r : responses_) {
@@ -78,8 +113,9 @@ bool JointSpaceSolver::FastPathApplies(const btPersistentManifold& manifold,
   if ((fa == nullptr) == (fb == nullptr)) return false;  // one multibody side, exactly
   const btMultiBody& body = *(fa != nullptr ? fa : fb)->m_multiBody;
   if (!body.isBaseStaticOrKinematic() || body.getNumDofs() > kMaxFastDofs) return false;
+  if (body.getNumLinks() > kMaxFastDofs) return false;
   for (int i = 0; i < body.getNumLinks(); ++i) {
-    if (body.getLink(i).m_dofCount != 1) return false;  // revolute or prismatic joints only
+    if (body.getLink(i).m_jointType != btMultibodyLink::eRevolute) return false;
   }
   for (int j = 0; j < manifold.getNumContacts(); ++j) {
     const btManifoldPoint& cp = manifold.getContactPoint(j);
@@ -105,12 +141,24 @@ void JointSpaceSolver::AllocateRowSide(btMultiBody* body, int& velocity_index,
 
 void JointSpaceSolver::FillRowSide(const ContactSide& side, const btVector3& direction,
                                    bool angular, int jacobian_index) {
+  // Bullet's layout: the base's angular then linear entries, then one per joint.
   btScalar* jacobian = &m_data.m_jacobians[jacobian_index];
   const btVector3 zero(0, 0, 0);
-  side.body->fillConstraintJacobianMultiDof(side.link, *side.point, angular ? direction : zero,
-                                            angular ? zero : direction, jacobian, m_data.scratch_r,
-                                            m_data.scratch_v, m_data.scratch_m);
+  const btVector3& n_linear = angular ? zero : direction;
+  const btVector3& n_angular = angular ? direction : zero;
+  const btVector3 base_angular =
+      (*side.point - side.body->getBasePos()).cross(n_linear) + n_angular;
+  for (int i = 0; i < 3; ++i) {
+    jacobian[i] = base_angular[i];
+    jacobian[3 + i] = n_linear[i];
+  }
   const int n = side.body->getNumDofs();
+  for (int i = 0; i < n; ++i) {
+    const auto dof = static_cast<std::size_t>(i);
+    jacobian[6 + i] = !side.columns.in_chain[dof] ? btScalar(0)
+                      : angular                   ? n_angular.dot(side.columns.angular[dof])
+                                                  : n_linear.dot(side.columns.linear[dof]);
+  }
   const btScalar* h_inv = InverseMass(side.body);
   btScalar* response = &m_data.m_deltaVelocitiesUnitImpulse[jacobian_index];
   for (int i = 0; i < 6; ++i)
@@ -313,6 +361,9 @@ void JointSpaceSolver::ConvertHandContact(btPersistentManifold& manifold,
     }
     a.point = &cp.getPositionWorldOnA();
     b.point = &cp.getPositionWorldOnB();
+    for (ContactSide* side : {&a, &b}) {
+      if (side->body != nullptr) FindColumns(*side);
+    }
     const int friction_index = m_multiBodyNormalContactConstraints.size();
     btMultiBodySolverConstraint& normal = NewRow(m_multiBodyNormalContactConstraints, a, b, cp);
     SetUpContactRow(normal, a, b, cp.m_normalWorldOnB, cp, /*is_friction=*/false, info);

@@ -17,8 +17,10 @@
 // result is bit-identical to Bullet's (tests/sim/joint_space_solver_test.cpp runs the same
 // trials through both and compares every sample). Measured with bench/sim/sim_bench, builds
 // alternated twice in one session, cylinder lift at 240 Hz: Bullet 36.1-36.2 trials/s (44.3 us
-// per step); these sweeps 40.0-41.8 (38.5-40.2 us); and these rows 44.2-45.6 (35.4-36.4 us).
-// The mustard bottle, whose time goes to collision, 45.2-45.9 -> 48.7-50.2 -> 50.2-51.0. The
+// per step); these sweeps 40.0-41.8 (38.5-40.2 us); and these rows 44.2-45.6 (35.4-36.4 us);
+// with the cone clipped by length 45.4-45.8; with one Jacobian walk per contact point
+// 50.2-50.4 (31.9-32.1 us, the machine busy). The mustard bottle, whose time goes to
+// collision, 45.2-45.9 -> 48.7-50.2 -> 50.2-51.0 -> 53.7-54.0. The
 // sweeps stay latency-bound (each row waits on the last one's velocity changes), so the
 // remaining cost per row is mostly its dependency chain, not the entries it reads.
 //
@@ -96,6 +98,7 @@ class JointSpaceSolver : public btMultiBodyConstraintSolver {
   void FillRowSide(const ContactSide& side, const btVector3& direction, bool angular,
                    int jacobian_index);
   const btScalar* InverseMass(btMultiBody* body);  // H^-1, found once per body per solve
+  static void FindColumns(ContactSide& side);
 
   Code code_;
   std::unique_ptr<Rows> rows_;
