@@ -1,7 +1,9 @@
 // graspd/server/service/evaluation.cpp
 #include "server/service/evaluation.h"
 
+#include <algorithm>
 #include <cmath>
+#include <variant>
 
 #include "server/common/strings.h"
 #include "server/service/hand_conversion.h"
@@ -24,6 +26,137 @@ absl::StatusOr<double> OrDefault(double value, double fallback, double lo, doubl
   if (value == 0.0) return fallback;
   if (absl::Status s = InRange(value, lo, hi, true, field, unit); !s.ok()) return s;
   return value;
+}
+
+// The lift preset's own move: 0.1 m in 0.5 s (sim::LiftPhase's defaults).
+constexpr double kPresetLift_m = 0.1;
+constexpr double kPresetLiftDuration_s = 0.5;
+
+// A lift of `height_m`: a higher lift takes longer, so that the palm's peak acceleration
+// (SmoothStep: 5.77 h / T^2) never exceeds the preset's and a tall lift does not turn into a
+// shake; a lower one keeps the preset's duration.
+double LiftDuration(double height_m) {
+  return kPresetLiftDuration_s * std::sqrt(std::max(1.0, height_m / kPresetLift_m));
+}
+
+// Sets every Lift and Hold phase of `protocol` from the request's LiftProtocol.
+absl::Status ApplyLift(const v1::LiftProtocol& lift, const std::string& field,
+                       sim::TrialProtocol& protocol) {
+  absl::StatusOr<double> height =
+      OrDefault(lift.lift_height_m(), kPresetLift_m, 0.0, 1.0, field + ".lift_height_m", "m");
+  if (!height.ok()) return height.status();
+  absl::StatusOr<double> hold = OrDefault(lift.hold_s(), 1.0, 0.0, 10.0, field + ".hold_s", "s");
+  if (!hold.ok()) return hold.status();
+  for (sim::Phase& phase : protocol.phases) {
+    if (auto* up = std::get_if<sim::LiftPhase>(&phase)) {
+      up->distance_m = *height;
+      up->duration_s = LiftDuration(*height);
+    } else if (auto* still = std::get_if<sim::HoldPhase>(&phase)) {
+      still->duration_s = *hold;
+    }
+  }
+  return absl::OkStatus();
+}
+
+// The shake preset with its lift, amplitude, frequency and total duration, shared evenly by
+// its shakes (along z_W, then x_W).
+absl::StatusOr<sim::TrialProtocol> ShakeFromProto(const v1::ShakeProtocol& shake) {
+  absl::StatusOr<double> amplitude =
+      OrDefault(shake.amplitude_m(), 0.03, 0.0, 0.2, "protocol.shake.amplitude_m", "m");
+  if (!amplitude.ok()) return amplitude.status();
+  absl::StatusOr<double> frequency =
+      OrDefault(shake.frequency_hz(), 2.0, 0.0, 10.0, "protocol.shake.frequency_hz", "Hz");
+  if (!frequency.ok()) return frequency.status();
+  absl::StatusOr<double> duration =
+      OrDefault(shake.duration_s(), 2.0, 0.0, 10.0, "protocol.shake.duration_s", "s");
+  if (!duration.ok()) return duration.status();
+  sim::TrialProtocol protocol = sim::ShakeProtocol(*amplitude, *frequency);
+  if (absl::Status s = ApplyLift(shake.lift(), "protocol.shake.lift", protocol); !s.ok()) return s;
+  const auto shakes =
+      std::count_if(protocol.phases.begin(), protocol.phases.end(),
+                    [](const sim::Phase& p) { return std::holds_alternative<sim::ShakePhase>(p); });
+  for (sim::Phase& phase : protocol.phases) {
+    if (auto* shaking = std::get_if<sim::ShakePhase>(&phase)) {
+      shaking->duration_s = *duration / static_cast<double>(shakes);
+    }
+  }
+  return protocol;
+}
+
+absl::StatusOr<sim::TrialProtocol> Gravity6FromProto(const v1::Gravity6Protocol& gravity6) {
+  absl::StatusOr<double> duration = OrDefault(gravity6.per_direction_s(), 0.5, 0.0, 5.0,
+                                              "protocol.gravity6.per_direction_s", "s");
+  if (!duration.ok()) return duration.status();
+  return sim::Gravity6Protocol(*duration);
+}
+
+absl::StatusOr<sim::TrialProtocol> TugFromProto(const v1::TugProtocol& tug) {
+  absl::StatusOr<double> factor =
+      OrDefault(tug.force_factor(), 2.0, 0.0, 20.0, "protocol.tug.force_factor", "");
+  if (!factor.ok()) return factor.status();
+  absl::StatusOr<double> duration =
+      OrDefault(tug.per_direction_s(), 0.5, 0.0, 5.0, "protocol.tug.per_direction_s", "s");
+  if (!duration.ok()) return duration.status();
+  return sim::TugProtocol(*factor, *duration);
+}
+
+// The preset the request names, with every documented field of it applied.
+absl::StatusOr<sim::TrialProtocol> PhasesFromProto(const v1::TrialProtocol& p) {
+  switch (p.kind_case()) {
+    case v1::TrialProtocol::kShake:
+      return ShakeFromProto(p.shake());
+    case v1::TrialProtocol::kGravity6:
+      return Gravity6FromProto(p.gravity6());
+    case v1::TrialProtocol::kTug:
+      return TugFromProto(p.tug());
+    case v1::TrialProtocol::kLift:
+    case v1::TrialProtocol::KIND_NOT_SET:
+      break;
+  }
+  sim::TrialProtocol protocol = sim::LiftProtocol();
+  if (absl::Status s = ApplyLift(p.lift(), "protocol.lift", protocol); !s.ok()) return s;
+  return protocol;
+}
+
+absl::Status ApplyThresholds(const v1::TrialThresholds& given, sim::TrialThresholds& t) {
+  absl::StatusOr<double> slip = OrDefault(given.slip_distance_m(), t.slip_distance_m, 0.0, 1.0,
+                                          "protocol.thresholds.slip_distance_m", "m");
+  if (!slip.ok()) return slip.status();
+  absl::StatusOr<double> rotation = OrDefault(given.slip_rotation_rad(), t.slip_rotation_rad, 0.0,
+                                              M_PI, "protocol.thresholds.slip_rotation_rad", "rad");
+  if (!rotation.ok()) return rotation.status();
+  absl::StatusOr<double> drop = OrDefault(given.drop_distance_m(), t.drop_distance_m, 0.0, 2.0,
+                                          "protocol.thresholds.drop_distance_m", "m");
+  if (!drop.ok()) return drop.status();
+  t.slip_distance_m = *slip;
+  t.slip_rotation_rad = *rotation;
+  t.drop_distance_m = *drop;
+  return absl::OkStatus();
+}
+
+// An enum value this server does not know (proto3 keeps it as a number) is refused rather
+// than run as physics.
+absl::Status CheckMode(int mode) {
+  if (v1::EvaluationMode_IsValid(mode)) return absl::OkStatus();
+  return absl::InvalidArgumentError(
+      Cat("mode = ", mode, ": not an EvaluationMode (0 unspecified, 1 physics, 2 kinematic)"));
+}
+
+absl::Status ApplyTrajectory(const v1::EvaluateGraspsRequest& request,
+                             sim::TrajectoryOptions& trajectory) {
+  if (absl::Status s =
+          InRange(request.trajectory_rate_hz(), 0.0, 1000.0, false, "trajectory_rate_hz", "Hz");
+      !s.ok())
+    return s;
+  if (request.max_trajectory_samples() < 0 || request.max_trajectory_samples() > 100000) {
+    return absl::InvalidArgumentError(
+        Cat("max_trajectory_samples = ", request.max_trajectory_samples(),
+            ": must lie in [0, 100000] (0: 2000)"));
+  }
+  trajectory.rate_hz = request.trajectory_rate_hz();
+  trajectory.max_samples =
+      request.max_trajectory_samples() == 0 ? 2000 : request.max_trajectory_samples();
+  return absl::OkStatus();
 }
 
 v1::ContactLink LinkOf(sim::HandLink link, std::string* part) {
@@ -50,59 +183,23 @@ v1::ContactLink LinkOf(sim::HandLink link, std::string* part) {
 
 absl::StatusOr<EvaluationSettings> PrepareEvaluation(const v1::EvaluateGraspsRequest& request) {
   EvaluationSettings out;
+  if (absl::Status s = CheckMode(request.mode()); !s.ok()) return s;
   out.kinematic = request.mode() == v1::EVALUATION_MODE_KINEMATIC;
   const v1::TrialProtocol& p = request.protocol();
   try {
-    switch (p.kind_case()) {
-      case v1::TrialProtocol::kLift:
-      case v1::TrialProtocol::KIND_NOT_SET:
-        out.protocol = sim::LiftProtocol();
-        break;
-      case v1::TrialProtocol::kShake: {
-        absl::StatusOr<double> amplitude =
-            OrDefault(p.shake().amplitude_m(), 0.03, 0.0, 0.2, "protocol.shake.amplitude_m", "m");
-        if (!amplitude.ok()) return amplitude.status();
-        absl::StatusOr<double> frequency = OrDefault(p.shake().frequency_hz(), 2.0, 0.0, 10.0,
-                                                     "protocol.shake.frequency_hz", "Hz");
-        if (!frequency.ok()) return frequency.status();
-        out.protocol = sim::ShakeProtocol(*amplitude, *frequency);
-        break;
-      }
-      case v1::TrialProtocol::kGravity6: {
-        absl::StatusOr<double> duration = OrDefault(p.gravity6().per_direction_s(), 0.5, 0.0, 5.0,
-                                                    "protocol.gravity6.per_direction_s", "s");
-        if (!duration.ok()) return duration.status();
-        out.protocol = sim::Gravity6Protocol(*duration);
-        break;
-      }
-      case v1::TrialProtocol::kTug: {
-        absl::StatusOr<double> factor =
-            OrDefault(p.tug().force_factor(), 2.0, 0.0, 20.0, "protocol.tug.force_factor", "");
-        if (!factor.ok()) return factor.status();
-        absl::StatusOr<double> duration = OrDefault(p.tug().per_direction_s(), 0.5, 0.0, 5.0,
-                                                    "protocol.tug.per_direction_s", "s");
-        if (!duration.ok()) return duration.status();
-        out.protocol = sim::TugProtocol(*factor, *duration);
-        break;
-      }
-    }
+    absl::StatusOr<sim::TrialProtocol> protocol = PhasesFromProto(p);
+    if (!protocol.ok()) return protocol.status();
+    out.protocol = *std::move(protocol);
   } catch (const std::invalid_argument& e) {
     return absl::InvalidArgumentError(Cat("protocol: ", e.what()));
   }
-  sim::TrialThresholds& t = out.protocol.thresholds;
-  absl::StatusOr<double> slip = OrDefault(p.thresholds().slip_distance_m(), t.slip_distance_m, 0.0,
-                                          1.0, "protocol.thresholds.slip_distance_m", "m");
-  if (!slip.ok()) return slip.status();
-  t.slip_distance_m = *slip;
-  absl::StatusOr<double> rotation =
-      OrDefault(p.thresholds().slip_rotation_rad(), t.slip_rotation_rad, 0.0, M_PI,
-                "protocol.thresholds.slip_rotation_rad", "rad");
-  if (!rotation.ok()) return rotation.status();
-  t.slip_rotation_rad = *rotation;
-  absl::StatusOr<double> drop = OrDefault(p.thresholds().drop_distance_m(), t.drop_distance_m, 0.0,
-                                          2.0, "protocol.thresholds.drop_distance_m", "m");
-  if (!drop.ok()) return drop.status();
-  t.drop_distance_m = *drop;
+  if (absl::Status s = ApplyThresholds(p.thresholds(), out.protocol.thresholds); !s.ok()) return s;
+  // The presets and the request's numbers together, by the simulator's own rules.
+  try {
+    sim::ValidateProtocol(out.protocol);
+  } catch (const std::invalid_argument& e) {
+    return absl::InvalidArgumentError(Cat("protocol: ", e.what()));
+  }
   absl::StatusOr<double> mu =
       OrDefault(p.friction_coefficient(), 0.8, 0.0, 5.0, "protocol.friction_coefficient", "");
   if (!mu.ok()) return mu.status();
@@ -114,18 +211,7 @@ absl::StatusOr<EvaluationSettings> PrepareEvaluation(const v1::EvaluateGraspsReq
       return s;
     out.time_step_s = p.time_step_s();
   }
-  if (absl::Status s =
-          InRange(request.trajectory_rate_hz(), 0.0, 1000.0, false, "trajectory_rate_hz", "Hz");
-      !s.ok())
-    return s;
-  if (request.max_trajectory_samples() < 0 || request.max_trajectory_samples() > 100000) {
-    return absl::InvalidArgumentError(
-        Cat("max_trajectory_samples = ", request.max_trajectory_samples(),
-            ": must lie in [0, 100000] (0: 2000)"));
-  }
-  out.trajectory.rate_hz = request.trajectory_rate_hz();
-  out.trajectory.max_samples =
-      request.max_trajectory_samples() == 0 ? 2000 : request.max_trajectory_samples();
+  if (absl::Status s = ApplyTrajectory(request, out.trajectory); !s.ok()) return s;
   if (request.has_object_pose_in_world()) {
     absl::StatusOr<Eigen::Isometry3d> pose =
         FromProto(request.object_pose_in_world(), "object_pose_in_world");

@@ -26,9 +26,10 @@ struct EvaluationSettings {
   bool kinematic = false;
 };
 
-// Checks and converts the request's protocol, thresholds, friction, time step, trajectory
-// bounds and object pose (validated in both modes, so a request is valid or not whatever its
-// mode). InvalidArgument naming the field.
+// Checks and converts the request's mode, protocol (every documented field of its kind mapped
+// onto the sim preset's phases, then sim::ValidateProtocol), thresholds, friction, time step,
+// trajectory bounds and object pose (validated in both modes, so a request is valid or not
+// whatever its mode). InvalidArgument naming the field.
 absl::StatusOr<EvaluationSettings> PrepareEvaluation(const v1::EvaluateGraspsRequest& request);
 
 // One simulated hand per preset, built on first use and shared by every trial.

@@ -24,6 +24,18 @@ grpc::ServerUnaryReactor* FinishNow(grpc::CallbackServerContext* context, grpc::
   return reactor;
 }
 
+// A unary call whose cancellation (by the client, or by its deadline: gRPC cancels the call
+// when it passes) sets a flag the job hands to plugins, which poll it (grasp_style.h).
+class CancellableUnaryReactor final : public grpc::ServerUnaryReactor {
+ public:
+  const std::atomic<bool>* cancelled_flag() const { return &cancelled_; }
+  void OnCancel() override { cancelled_ = true; }
+  void OnDone() override { delete this; }
+
+ private:
+  std::atomic<bool> cancelled_{false};
+};
+
 // A stream that ends at once with `status` (for refusals before any work starts).
 class FailedWriteReactor final : public grpc::ServerWriteReactor<v1::EvaluateGraspsEvent> {
  public:
@@ -61,19 +73,20 @@ ObjectLimits GraspServiceImpl::object_limits() const {
 }
 
 grpc::ServerUnaryReactor* GraspServiceImpl::RunOnPool(grpc::CallbackServerContext* context,
-                                                      std::function<grpc::Status()> work) {
-  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+                                                      PoolWork work) {
+  auto* reactor = new CancellableUnaryReactor;
   if (context->deadline() <= std::chrono::system_clock::now()) {
     reactor->Finish(grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED,
                                  "the deadline passed before the work could start"));
     return reactor;
   }
+  // The reactor lives until the job finishes it (gRPC calls OnDone only after Finish).
   const bool queued = pool_.TrySubmit([context, reactor, work = std::move(work)] {
     grpc::Status status;
     try {
       status = context->IsCancelled()
                    ? grpc::Status(grpc::StatusCode::CANCELLED, "cancelled before it started")
-                   : work();
+                   : work(reactor->cancelled_flag());
     } catch (const std::exception& e) {
       Log(LogLevel::kError, "handler threw", {{"what", std::string(e.what())}});
       status = grpc::Status(grpc::StatusCode::INTERNAL, Cat("internal error: ", e.what()));
@@ -102,7 +115,7 @@ grpc::ServerUnaryReactor* GraspServiceImpl::UploadObject(grpc::CallbackServerCon
     return FinishNow(context, grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
                                            "object: upload the object itself, not an object_id"));
   }
-  return RunOnPool(context, [this, request, response]() -> grpc::Status {
+  return RunOnPool(context, [this, request, response](const std::atomic<bool>*) -> grpc::Status {
     const std::string id = ContentAddress(request->object());
     std::shared_ptr<const BuiltObject> object = objects_.Get(id);
     bool cached = object != nullptr;
@@ -133,34 +146,43 @@ grpc::ServerUnaryReactor* GraspServiceImpl::PlanGrasps(grpc::CallbackServerConte
   absl::StatusOr<std::vector<PreparedStyle>> styles = PrepareStyles(request->styles(), registry_);
   if (!styles.ok()) return FinishNow(context, ToGrpc(styles.status()));
   auto prepared = std::make_shared<std::vector<PreparedStyle>>(*std::move(styles));
-  return RunOnPool(context,
-                   [this, context, request, response, prepared, model = *hand, mu = *friction] {
-                     return RunPlanning(*context, *request, *model, *prepared, mu, *response);
-                   });
+  return RunOnPool(context, [this, context, request, response, prepared, model = *hand,
+                             mu = *friction](const std::atomic<bool>* cancelled) {
+    return RunPlanning(*context, *request, *model, *prepared, mu, cancelled, *response);
+  });
 }
 
 grpc::Status GraspServiceImpl::RunPlanning(const grpc::CallbackServerContext& context,
                                            const v1::PlanGraspsRequest& request,
                                            const hand::BarrettHandModel& model,
                                            const std::vector<PreparedStyle>& styles,
-                                           double friction, v1::PlanGraspsResponse& response) {
+                                           double friction, const std::atomic<bool>* cancelled,
+                                           v1::PlanGraspsResponse& response) {
+  // A style that saw the flag returns early with what it had: the call ends CANCELLED or
+  // DEADLINE_EXCEEDED, never OK with a cut-short plan.
+  auto stopped = [&]() -> std::optional<grpc::Status> {
+    if (context.deadline() <= std::chrono::system_clock::now()) {
+      return grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED, "deadline passed while planning");
+    }
+    if (cancelled->load() || context.IsCancelled()) {
+      return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled");
+    }
+    return std::nullopt;
+  };
   absl::StatusOr<std::shared_ptr<const BuiltObject>> object =
       ResolveObject(request.object(), objects_, object_limits(), "object");
   if (!object.ok()) return ToGrpc(object.status());
   const std::string id = request.object().has_object_id() ? request.object().object_id()
                                                           : ContentAddress(request.object());
   *response.mutable_object() = Summarise(**object, id);
-  std::atomic<bool> cancelled{false};
   for (std::size_t i = 0; i < styles.size(); ++i) {
-    if (context.IsCancelled()) return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled");
-    if (context.deadline() <= std::chrono::system_clock::now()) {
-      return grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED, "deadline passed while planning");
-    }
+    if (auto s = stopped()) return *s;
     absl::StatusOr<StyleRun> run =
-        RunStyle(styles[i], **object, model, friction, request.seed() + 7919 * i, &cancelled);
+        RunStyle(styles[i], **object, model, friction, request.seed() + 7919 * i, cancelled);
     if (!run.ok()) return ToGrpc(run.status());
     *response.add_plans() = std::move(run->plan);
   }
+  if (auto s = stopped()) return *s;
   return grpc::Status::OK;
 }
 

@@ -6,6 +6,7 @@
 // No exception leaves a handler: every job is wrapped and an escaped exception becomes INTERNAL.
 #pragma once
 
+#include <atomic>
 #include <functional>
 #include <memory>
 
@@ -47,17 +48,19 @@ class GraspServiceImpl final : public graspd::v1::GraspService::CallbackService 
                                               v1::GetHandKinematicsResponse* response) override;
 
  private:
-  // Queues `work` (returning the call's status) on the pool and finishes the call with it;
-  // RESOURCE_EXHAUSTED at once when the queue is full.
-  grpc::ServerUnaryReactor* RunOnPool(grpc::CallbackServerContext* context,
-                                      std::function<grpc::Status()> work);
+  // A job's work: returns the call's status; `cancelled` turns true when the call is
+  // cancelled or its deadline passes (for plugins, which poll it).
+  using PoolWork = std::function<grpc::Status(const std::atomic<bool>* cancelled)>;
+  // Queues `work` on the pool and finishes the call with its status; RESOURCE_EXHAUSTED at
+  // once when the queue is full.
+  grpc::ServerUnaryReactor* RunOnPool(grpc::CallbackServerContext* context, PoolWork work);
   ObjectLimits object_limits() const;
   // Runs every style on the object (resolved or built here, on a worker).
   grpc::Status RunPlanning(const grpc::CallbackServerContext& context,
                            const v1::PlanGraspsRequest& request,
                            const hand::BarrettHandModel& model,
                            const std::vector<PreparedStyle>& styles, double friction,
-                           v1::PlanGraspsResponse& response);
+                           const std::atomic<bool>* cancelled, v1::PlanGraspsResponse& response);
   // Plans with every style and runs a trial per candidate, pushing events; returns the status
   // the call ends with.
   grpc::Status RunEvaluation(const grpc::CallbackServerContext& context,

@@ -13,6 +13,7 @@
 #include "server/common/sha256.h"
 #include "server/common/strings.h"
 #include "server/geometry/expression_surface.h"
+#include "server/geometry/mesh_loader.h"
 #include "server/geometry/mesh_object.h"
 #include "server/geometry/parametric_object.h"
 #include "server/geometry/primitive_object.h"
@@ -161,6 +162,64 @@ absl::StatusOr<SurfacePtr> NamedSurfaceFromProto(const v1::NamedSurface& named,
   return it->second.make(parameters);
 }
 
+// The format the request names, or the one its bytes show when it names none.
+// @throws std::invalid_argument when the bytes show none (geometry::GuessMeshFormat).
+absl::StatusOr<geometry::MeshFormat> FormatOf(const v1::MeshData& mesh, const std::string& field) {
+  switch (mesh.format()) {
+    case v1::MESH_FORMAT_UNSPECIFIED:
+      return geometry::GuessMeshFormat(mesh.data(), field + ".data");
+    case v1::MESH_FORMAT_STL:
+      return geometry::MeshFormat::kStl;
+    case v1::MESH_FORMAT_OBJ:
+      return geometry::MeshFormat::kObj;
+    case v1::MESH_FORMAT_PLY:
+      return geometry::MeshFormat::kPly;
+    default:
+      return absl::InvalidArgumentError(Cat(field, ".format = ", static_cast<int>(mesh.format()),
+                                            ": not a MeshFormat (0 guess, 1 STL, 2 OBJ, 3 PLY)"));
+  }
+}
+
+// scale_to_m: 0 means 1 (metres); otherwise from micrometres to kilometres per file unit.
+absl::StatusOr<double> MeshScale(const v1::MeshData& mesh, const std::string& field) {
+  constexpr double kMinScale = 1e-6, kMaxScale = 1e3;
+  if (mesh.scale_to_m() == 0.0) return 1.0;
+  const double scale = mesh.scale_to_m();
+  if (!std::isfinite(scale) || scale < kMinScale || scale > kMaxScale) {
+    return absl::InvalidArgumentError(Cat(field, ".scale_to_m = ", scale, ": must lie in [",
+                                          kMinScale, ", ", kMaxScale, "] (0: 1, metres)"));
+  }
+  return scale;
+}
+
+// Mesh bytes to a validated object. Beyond a size limit is ResourceExhausted, malformed data
+// InvalidArgument (geometry::MeshTooLargeError tells them apart).
+absl::StatusOr<std::shared_ptr<const geometry::MeshObject>> MeshFromProto(
+    const v1::MeshData& mesh, const ObjectLimits& limits, const std::string& field,
+    const std::string& name) {
+  if (static_cast<std::int64_t>(mesh.data().size()) > limits.max_mesh_bytes) {
+    return absl::ResourceExhaustedError(Cat(field, ".data: ", mesh.data().size(),
+                                            " bytes exceed the limit of ", limits.max_mesh_bytes));
+  }
+  if (mesh.data().empty()) return absl::InvalidArgumentError(Cat(field, ".data: empty"));
+  absl::StatusOr<double> scale = MeshScale(mesh, field);
+  if (!scale.ok()) return scale.status();
+  geometry::MeshLimits mesh_limits;
+  mesh_limits.max_input_bytes = static_cast<std::size_t>(limits.max_mesh_bytes);
+  mesh_limits.max_triangles = static_cast<std::size_t>(limits.max_mesh_triangles);
+  const std::string source = name.empty() ? "mesh" : name;
+  try {
+    absl::StatusOr<geometry::MeshFormat> format = FormatOf(mesh, field);
+    if (!format.ok()) return format.status();
+    return geometry::MeshObject::Create(
+        geometry::LoadMeshFromBytes(mesh.data(), *format, mesh_limits, source, *scale), source);
+  } catch (const geometry::MeshTooLargeError& e) {
+    return absl::ResourceExhaustedError(Cat(field, ": ", e.what()));
+  } catch (const std::invalid_argument& e) {
+    return absl::InvalidArgumentError(Cat(field, ": ", e.what()));
+  }
+}
+
 }  // namespace
 
 std::string DescribeNamedSurfaces() {
@@ -180,11 +239,16 @@ std::string DescribeNamedSurfaces() {
   return out;
 }
 
+absl::Status CheckObjectName(const v1::ObjectSpec& spec, const std::string& field) {
+  constexpr std::size_t kMaxNameCharacters = 128;
+  if (spec.name().size() <= kMaxNameCharacters) return absl::OkStatus();
+  return absl::InvalidArgumentError(
+      Cat(field, ".name: ", spec.name().size(), " characters, at most ", kMaxNameCharacters));
+}
+
 absl::StatusOr<BuiltObject> BuildObject(const v1::ObjectSpec& spec, const ObjectLimits& limits,
                                         const std::string& field) {
-  if (spec.name().size() > 128) {
-    return absl::InvalidArgumentError(Cat(field, ".name: longer than 128 characters"));
-  }
+  if (absl::Status s = CheckObjectName(spec, field); !s.ok()) return s;
   BuiltObject out;
   try {
     switch (spec.shape_case()) {
@@ -221,47 +285,13 @@ absl::StatusOr<BuiltObject> BuildObject(const v1::ObjectSpec& spec, const Object
         break;
       }
       case v1::ObjectSpec::kMesh: {
-        const auto& mesh = spec.mesh();
-        if (static_cast<std::int64_t>(mesh.data().size()) > limits.max_mesh_bytes) {
-          return absl::ResourceExhaustedError(Cat(field, ".mesh.data: ", mesh.data().size(),
-                                                  " bytes exceed the limit of ",
-                                                  limits.max_mesh_bytes));
-        }
-        if (mesh.data().empty()) {
-          return absl::InvalidArgumentError(Cat(field, ".mesh.data: empty"));
-        }
-        const double scale = mesh.scale_to_m() == 0.0 ? 1.0 : mesh.scale_to_m();
-        if (!std::isfinite(scale) || scale <= 0.0 || scale > 1e3) {
-          return absl::InvalidArgumentError(
-              Cat(field, ".mesh.scale_to_m = ", scale, ": must lie in (0, 1000]"));
-        }
-        if (scale != 1.0) {
-          return absl::UnimplementedError(
-              Cat(field, ".mesh.scale_to_m = ", scale,
-                  ": only 1 (metres) is supported by this server; scale the mesh first"));
-        }
-        geometry::MeshFormat format = geometry::MeshFormat::kStl;
-        switch (mesh.format()) {
-          case v1::MESH_FORMAT_OBJ:
-            format = geometry::MeshFormat::kObj;
-            break;
-          case v1::MESH_FORMAT_PLY:
-            format = geometry::MeshFormat::kPly;
-            break;
-          default:
-            // STL, or unspecified: ASCII/binary STL is the common interchange format; OBJ and
-            // PLY must be named (their bytes are too easily mistaken for one another).
-            format = geometry::MeshFormat::kStl;
-        }
-        geometry::MeshLimits mesh_limits;
-        mesh_limits.max_input_bytes = static_cast<std::size_t>(limits.max_mesh_bytes);
-        mesh_limits.max_triangles = static_cast<std::size_t>(limits.max_mesh_triangles);
-        auto object = geometry::LoadMeshObjectFromBytes(mesh.data(), format, mesh_limits,
-                                                        spec.name().empty() ? "mesh" : spec.name());
-        for (const std::string& repair : object->repair_report().repairs) {
+        absl::StatusOr<std::shared_ptr<const geometry::MeshObject>> mesh =
+            MeshFromProto(spec.mesh(), limits, field + ".mesh", spec.name());
+        if (!mesh.ok()) return mesh.status();
+        for (const std::string& repair : (*mesh)->repair_report().repairs) {
           out.repairs.push_back(repair);
         }
-        out.model = std::move(object);
+        out.model = *std::move(mesh);
         break;
       }
       case v1::ObjectSpec::kObjectId:

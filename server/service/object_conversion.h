@@ -27,6 +27,10 @@ struct BuiltObject {
   std::vector<std::string> repairs;  // what a mesh needed, in words
 };
 
+// ObjectSpec.name: at most 128 characters. InvalidArgument naming `field`.name. Cheap: runs
+// before the object store is consulted, so a cached object does not skip it.
+absl::Status CheckObjectName(const v1::ObjectSpec& spec, const std::string& field);
+
 // `field` prefixes messages ("object"). The spec must not be an object_id.
 absl::StatusOr<BuiltObject> BuildObject(const v1::ObjectSpec& spec, const ObjectLimits& limits,
                                         const std::string& field);

@@ -60,7 +60,7 @@ absl::Status CheckObjectShape(const v1::ObjectSpec& spec, const std::string& fie
     return absl::InvalidArgumentError(Cat(field, ".object_id = '", spec.object_id().substr(0, 80),
                                           "': not an id from UploadObject (sha256:...)"));
   }
-  return absl::OkStatus();
+  return CheckObjectName(spec, field);
 }
 
 absl::StatusOr<std::shared_ptr<const BuiltObject>> ResolveObject(const v1::ObjectSpec& spec,

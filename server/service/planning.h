@@ -31,7 +31,8 @@ absl::StatusOr<std::vector<PreparedStyle>> PrepareStyles(
 // 0 means `default_mu`; otherwise (0, 5]. InvalidArgument naming `field`.
 absl::StatusOr<double> CheckFriction(double mu, double default_mu, const std::string& field);
 
-// Cheap structural checks of an object spec that can run on a gRPC thread.
+// Cheap structural checks of an object spec that can run on a gRPC thread: a shape is set, an
+// object_id looks like one, the name is not too long (CheckObjectName).
 absl::Status CheckObjectShape(const v1::ObjectSpec& spec, const std::string& field);
 
 // An object_id from the store (NotFound if evicted or unknown), or the inline spec built.

@@ -20,6 +20,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -34,6 +35,8 @@
 namespace graspd::service {
 
 inline constexpr const char* kDefaultServoController = "graspd.controller.cga_servo";
+
+struct CheckedServoSetup;  // servo_stream.cpp: a setup's values, validated
 
 struct ServoContext {
   const plugin::PluginRegistry& registry;
@@ -56,8 +59,22 @@ class ServoStream {
   v1::ServoEnd End();
 
  private:
+  absl::Status SetupClientCameras(CheckedServoSetup&& checked,
+                                  std::shared_ptr<const geometry::ObjectModel> model);
+  absl::Status SetupSimulatedCameras(const v1::ServoSetup& setup, CheckedServoSetup&& checked,
+                                     const BuiltObject& object);
   v1::ServoFrameResult SimulatedFrame(const v1::ServoFrame& frame, v1::ServoFrameResult result);
   v1::ServoFrameResult ClientFrame(const v1::ServoFrame& frame, v1::ServoFrameResult result);
+  // The hand a client frame reports (its palm pose and joints, each checked), or else the
+  // setup's palm and the last command; the message naming the bad field otherwise.
+  struct HandAtFrame {
+    Eigen::Isometry3d X_WH;
+    plugin::JointTargets joints;
+  };
+  std::variant<HandAtFrame, std::string> HandOf(const v1::ServoFrame& frame,
+                                                const std::string& field) const;
+  void Control(const v1::ServoFrame& frame, const HandAtFrame& hand, const Eigen::Isometry3d& X_WO,
+               v1::ServoFrameResult& result);
   void RunLift();
 
   const hand::BarrettHandModel* hand_ = nullptr;

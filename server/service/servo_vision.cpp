@@ -32,6 +32,33 @@ absl::StatusOr<vision::CameraIntrinsics> IntrinsicsFromProto(const v1::CameraInt
   return out;
 }
 
+struct RigSize {
+  int width_px, height_px;
+  double focal_px, baseline_m;
+};
+
+// The simulated rig's numbers with their defaults for 0 (servo_service.proto).
+RigSize RigSizeOf(const v1::SimulatedCameras& c) {
+  return {c.width_px() == 0 ? 320 : c.width_px(), c.height_px() == 0 ? 240 : c.height_px(),
+          c.focal_px() == 0.0 ? 300.0 : c.focal_px(), c.baseline_m() == 0.0 ? 0.1 : c.baseline_m()};
+}
+
+absl::Status CheckSide(int value, const std::string& field, int fallback) {
+  if (value == 0 || (value >= 32 && value <= 2048)) return absl::OkStatus();
+  return absl::InvalidArgumentError(
+      Cat(field, " = ", value, ": must lie in [32, 2048] px (0: ", fallback, ")"));
+}
+
+// `value` in [lo, hi] (or (lo, hi] when lo_open); 0 means the default when zero_is_default.
+absl::Status CheckNumber(double value, double lo, double hi, bool lo_open, bool zero_is_default,
+                         const std::string& field, const char* unit) {
+  const bool in_range = std::isfinite(value) && (lo_open ? value > lo : value >= lo) && value <= hi;
+  if (in_range || (zero_is_default && value == 0.0)) return absl::OkStatus();
+  return absl::InvalidArgumentError(Cat(field, " = ", value, ": must lie in ", lo_open ? "(" : "[",
+                                        lo, ", ", hi, "] ", unit,
+                                        zero_is_default ? " (0: default)" : ""));
+}
+
 }  // namespace
 
 absl::StatusOr<vision::StereoCalibration> CalibrationFromProto(const v1::StereoCalibration& c,
@@ -72,42 +99,50 @@ absl::StatusOr<vision::StereoCalibration> CalibrationFromProto(const v1::StereoC
   return out;
 }
 
-absl::StatusOr<vision::StereoCalibration> SimulatedRig(const v1::SimulatedCameras& cameras,
-                                                       const Eigen::Isometry3d& X_WO,
-                                                       bool has_camera_pose,
-                                                       const Eigen::Isometry3d& X_W_Cl) {
-  const int w = cameras.width_px() == 0 ? 320 : cameras.width_px();
-  const int h = cameras.height_px() == 0 ? 240 : cameras.height_px();
-  const double f = cameras.focal_px() == 0.0 ? 300.0 : cameras.focal_px();
-  const double b = cameras.baseline_m() == 0.0 ? 0.1 : cameras.baseline_m();
-  if (w < 32 || w > 2048 || h < 32 || h > 2048) {
-    return absl::InvalidArgumentError(Cat("setup.simulated: ", w, " x ", h,
-                                          " px: width_px and height_px must lie in [32, 2048]"));
+absl::Status CheckSimulatedCameras(const v1::SimulatedCameras& c, const std::string& field) {
+  const absl::Status checks[] = {
+      CheckSide(c.width_px(), field + ".width_px", 320),
+      CheckSide(c.height_px(), field + ".height_px", 240),
+      CheckNumber(c.focal_px(), 0.0, 1e5, true, true, field + ".focal_px", "px"),
+      CheckNumber(c.baseline_m(), 0.0, 2.0, true, true, field + ".baseline_m", "m"),
+      CheckNumber(c.noise_stddev(), 0.0, 50.0, false, false, field + ".noise_stddev",
+                  "grey levels"),
+      CheckNumber(c.truth_noise_position_m(), 0.0, 0.1, false, false,
+                  field + ".truth_noise_position_m", "m"),
+      CheckNumber(c.truth_noise_rotation_rad(), 0.0, 1.0, false, false,
+                  field + ".truth_noise_rotation_rad", "rad"),
+  };
+  for (const absl::Status& s : checks) {
+    if (!s.ok()) return s;
   }
-  if (!(f > 0.0 && f <= 1e5) || !(b > 0.0 && b <= 2.0)) {
-    return absl::InvalidArgumentError(Cat("setup.simulated: focal_px = ", f, ", baseline_m = ", b,
-                                          ": need focal_px in (0, 1e5] and baseline_m in (0, 2]"));
+  if (c.has_left_camera_pose_in_world()) {
+    return FromProto(c.left_camera_pose_in_world(), field + ".left_camera_pose_in_world").status();
   }
-  if (!(cameras.noise_stddev() >= 0.0 && cameras.noise_stddev() <= 50.0)) {
-    return absl::InvalidArgumentError(
-        Cat("setup.simulated.noise_stddev = ", cameras.noise_stddev(), ": must lie in [0, 50]"));
+  return absl::OkStatus();
+}
+
+vision::StereoCalibration SimulatedRig(const v1::SimulatedCameras& cameras,
+                                       const Eigen::Isometry3d& X_WO,
+                                       const std::optional<Eigen::Isometry3d>& X_W_Cl) {
+  const RigSize rig = RigSizeOf(cameras);
+  if (X_W_Cl) {
+    return vision::MakeParallelStereoRig(rig.width_px, rig.height_px, rig.focal_px, rig.baseline_m,
+                                         *X_W_Cl);
   }
-  Eigen::Isometry3d X = X_W_Cl;
-  if (!has_camera_pose) {
-    // Looking at the object from the side and a little above (OpenCV axes: z forward, y down).
-    const Eigen::Vector3d target = X_WO.translation();
-    const Eigen::Vector3d eye = target + Eigen::Vector3d(0.0, -0.5, 0.15);
-    const Eigen::Vector3d z = (target - eye).normalized();
-    const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
-    const Eigen::Vector3d y = z.cross(x);
-    X = Eigen::Isometry3d::Identity();
-    X.linear().col(0) = x;
-    X.linear().col(1) = y;
-    X.linear().col(2) = z;
-    // The rig's left camera sits half a baseline to the left, so the pair straddles the view.
-    X.translation() = eye - 0.5 * b * x;
-  }
-  return vision::MakeParallelStereoRig(w, h, f, b, X);
+  // Looking at the object from the side and a little above (OpenCV axes: z forward, y down).
+  const Eigen::Vector3d target = X_WO.translation();
+  const Eigen::Vector3d eye = target + Eigen::Vector3d(0.0, -0.5, 0.15);
+  const Eigen::Vector3d z = (target - eye).normalized();
+  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
+  const Eigen::Vector3d y = z.cross(x);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear().col(0) = x;
+  X.linear().col(1) = y;
+  X.linear().col(2) = z;
+  // The rig's left camera sits half a baseline to the left, so the pair straddles the view.
+  X.translation() = eye - 0.5 * rig.baseline_m * x;
+  return vision::MakeParallelStereoRig(rig.width_px, rig.height_px, rig.focal_px, rig.baseline_m,
+                                       X);
 }
 
 v1::FrameStatus FrameStatusOf(vision::PoseStatus status) {

@@ -29,12 +29,18 @@ namespace graspd::service {
 absl::StatusOr<vision::StereoCalibration> CalibrationFromProto(const v1::StereoCalibration& c,
                                                                const std::string& field);
 
-// An ideal parallel rig for SimulatedCameras, its left camera at the given pose or, unset,
-// 0.5 m from the object (along -y_W, 0.15 m above it) looking at the object's origin.
-absl::StatusOr<vision::StereoCalibration> SimulatedRig(const v1::SimulatedCameras& cameras,
-                                                       const Eigen::Isometry3d& X_WO,
-                                                       bool has_camera_pose,
-                                                       const Eigen::Isometry3d& X_W_Cl);
+// Every field of SimulatedCameras in its documented range (sizes, focal length, baseline,
+// noise, truth noise, the left camera's pose), whichever pose source `use_truth` picks: a
+// request is valid or not whatever it asks the server to use. InvalidArgument naming
+// `field`.<name> (e.g. "setup.simulated.width_px").
+absl::Status CheckSimulatedCameras(const v1::SimulatedCameras& cameras, const std::string& field);
+
+// An ideal parallel rig for SimulatedCameras (checked by CheckSimulatedCameras), its left
+// camera at X_W_Cl or, when that is unset, 0.5 m from the object (along -y_W, 0.15 m above
+// it) looking at the object's origin.
+vision::StereoCalibration SimulatedRig(const v1::SimulatedCameras& cameras,
+                                       const Eigen::Isometry3d& X_WO,
+                                       const std::optional<Eigen::Isometry3d>& X_W_Cl);
 
 v1::FrameStatus FrameStatusOf(vision::PoseStatus status);
 

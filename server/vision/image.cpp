@@ -1,6 +1,8 @@
 // graspd/server/vision/image.cpp: Image checks and the OpenCV codecs behind them.
 #include "server/vision/image.h"
 
+#include <algorithm>
+#include <iterator>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -58,17 +60,101 @@ absl::StatusOr<Image> WrapRawImage(int width, int height, int channels,
   return image;
 }
 
+namespace {
+
+constexpr std::uint8_t kPngSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+
+std::span<const std::uint8_t> AsBytes(std::string_view bytes) {
+  return {reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()};
+}
+
+bool IsPng(std::span<const std::uint8_t> b) {
+  return b.size() >= 8 && std::equal(b.begin(), b.begin() + 8, std::begin(kPngSignature));
+}
+bool IsJpeg(std::span<const std::uint8_t> b) {
+  return b.size() >= 3 && b[0] == 0xFF && b[1] == 0xD8 && b[2] == 0xFF;
+}
+
+std::uint32_t BigEndian32(std::span<const std::uint8_t> b, std::size_t at) {
+  return (std::uint32_t{b[at]} << 24) | (std::uint32_t{b[at + 1]} << 16) |
+         (std::uint32_t{b[at + 2]} << 8) | std::uint32_t{b[at + 3]};
+}
+std::uint16_t BigEndian16(std::span<const std::uint8_t> b, std::size_t at) {
+  return static_cast<std::uint16_t>((b[at] << 8) | b[at + 1]);
+}
+
+// PNG: the signature, then the IHDR chunk (length 13, "IHDR", width and height big-endian).
+absl::StatusOr<EncodedImageSize> PngSize(std::span<const std::uint8_t> b, std::string_view field) {
+  constexpr std::size_t kIhdrEnd = 8 + 4 + 4 + 13;
+  if (b.size() < kIhdrEnd || BigEndian32(b, 8) != 13 || b[12] != 'I' || b[13] != 'H' ||
+      b[14] != 'D' || b[15] != 'R') {
+    return absl::InvalidArgumentError(
+        Cat(field, ": cannot decode the PNG header: no IHDR chunk after the signature"));
+  }
+  return EncodedImageSize{BigEndian32(b, 16), BigEndian32(b, 20)};
+}
+
+// The JPEG markers that start a frame header (SOF0-SOF15 but DHT, JPG and DAC).
+bool IsStartOfFrame(std::uint8_t marker) {
+  return marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC;
+}
+
+// JPEG: the segments after SOI up to the first SOF, whose payload is precision (1 byte),
+// height and width (2 bytes each, big-endian).
+absl::StatusOr<EncodedImageSize> JpegSize(std::span<const std::uint8_t> b, std::string_view field) {
+  std::size_t at = 2;  // after SOI
+  while (at + 1 < b.size()) {
+    if (b[at] != 0xFF) {
+      return absl::InvalidArgumentError(
+          Cat(field, ": cannot decode the JPEG header: no marker at byte ", at));
+    }
+    const std::uint8_t marker = b[at + 1];
+    at += 2;
+    if (marker == 0xFF) {  // fill byte before a marker
+      --at;
+      continue;
+    }
+    if (marker == 0x01 || (marker >= 0xD0 && marker <= 0xD7)) continue;  // no payload
+    if (marker == 0xD9 || marker == 0xDA) break;  // end of image or a scan: no frame header
+    if (at + 2 > b.size()) break;
+    const std::size_t length = BigEndian16(b, at);  // counts its own two bytes
+    if (length < 2) {
+      return absl::InvalidArgumentError(
+          Cat(field, ": cannot decode the JPEG header: a segment of length ", length));
+    }
+    if (IsStartOfFrame(marker)) {
+      if (length < 7 || at + 7 > b.size()) break;
+      return EncodedImageSize{BigEndian16(b, at + 5), BigEndian16(b, at + 3)};
+    }
+    at += length;
+  }
+  return absl::InvalidArgumentError(
+      Cat(field, ": cannot decode the JPEG header: no frame header (SOF) before the data ends"));
+}
+
+}  // namespace
+
+absl::StatusOr<EncodedImageSize> ReadEncodedImageSize(std::string_view bytes,
+                                                      std::string_view field) {
+  const std::span<const std::uint8_t> b = AsBytes(bytes);
+  if (IsPng(b)) return PngSize(b, field);
+  if (IsJpeg(b)) return JpegSize(b, field);
+  return absl::InvalidArgumentError(
+      Cat(field, ": ", bytes.size(), " bytes are neither PNG nor JPEG (bad magic number)"));
+}
+
 absl::StatusOr<Image> DecodeImage(std::string_view bytes, std::string_view field) {
   if (bytes.empty()) return absl::InvalidArgumentError(Cat(field, ": no bytes to decode"));
-  // Check the magic numbers first: OpenCV would try every codec it knows.
-  const auto* raw = reinterpret_cast<const unsigned char*>(bytes.data());
-  const bool png =
-      bytes.size() >= 8 && raw[0] == 0x89 && raw[1] == 'P' && raw[2] == 'N' && raw[3] == 'G';
-  const bool jpeg = bytes.size() >= 3 && raw[0] == 0xFF && raw[1] == 0xD8 && raw[2] == 0xFF;
-  if (!png && !jpeg) {
-    return absl::InvalidArgumentError(
-        Cat(field, ": ", bytes.size(), " bytes are neither PNG nor JPEG (bad magic number)"));
+  // The header first: OpenCV would try every codec it knows, and allocate whatever size the
+  // header declares before it finds the data missing.
+  const absl::StatusOr<EncodedImageSize> size = ReadEncodedImageSize(bytes, field);
+  if (!size.ok()) return size.status();
+  if (size->width < 1 || size->width > kMaxImageSide || size->height < 1 ||
+      size->height > kMaxImageSide) {
+    return absl::InvalidArgumentError(Cat(field, " size ", size->width, "x", size->height,
+                                          ": each side must be in [1, ", kMaxImageSide, "]"));
   }
+  const bool png = IsPng(AsBytes(bytes));
   cv::Mat decoded;
   try {
     const cv::Mat buffer(1, static_cast<int>(bytes.size()), CV_8UC1,
@@ -88,10 +174,6 @@ absl::StatusOr<Image> DecodeImage(std::string_view bytes, std::string_view field
     cv::cvtColor(decoded, decoded, cv::COLOR_BGRA2BGR);
   } else if (decoded.channels() == 2) {
     return absl::InvalidArgumentError(Cat(field, ": grey+alpha images are not accepted"));
-  }
-  if (decoded.cols > kMaxImageSide || decoded.rows > kMaxImageSide) {
-    return absl::InvalidArgumentError(Cat(field, " size ", decoded.cols, "x", decoded.rows,
-                                          ": each side must be at most ", kMaxImageSide));
   }
   return detail::FromMat(decoded);
 }

@@ -60,8 +60,20 @@ absl::StatusOr<Image> WrapRawImage(int width, int height, int channels,
                                    std::span<const std::uint8_t> bytes,
                                    std::string_view field = "image");
 
+// The size a PNG (its IHDR chunk) or a JPEG (its first SOF frame header) declares, read
+// without decoding: a few bytes can declare an image of gigabytes, so callers compare this
+// with what they expect before DecodeImage allocates anything. InvalidArgument naming `field`
+// if the bytes are not a PNG/JPEG or the header is cut short or malformed.
+struct EncodedImageSize {
+  std::int64_t width = 0;
+  std::int64_t height = 0;
+};
+absl::StatusOr<EncodedImageSize> ReadEncodedImageSize(std::string_view bytes,
+                                                      std::string_view field = "image");
+
 // PNG or JPEG bytes (8-bit grey, BGR or BGRA; alpha is dropped) to an Image.
-// InvalidArgument if the bytes are empty, not a PNG/JPEG, or undecodable.
+// InvalidArgument if the bytes are empty, not a PNG/JPEG, declare a side above kMaxImageSide
+// (checked on the header, before any pixel memory is allocated), or are undecodable.
 absl::StatusOr<Image> DecodeImage(std::string_view bytes, std::string_view field = "image");
 
 // Lossless PNG bytes of a valid image.

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -30,6 +31,18 @@ std::string ErrorOf(std::string_view bytes, MeshFormat format, const MeshLimits&
     return e.what();
   }
   return "no throw";
+}
+
+// "too large" (MeshTooLargeError), "malformed" (any other std::invalid_argument) or "loaded".
+std::string RefusalOf(std::string_view bytes, MeshFormat format, const MeshLimits& limits = {}) {
+  try {
+    LoadMeshFromBytes(bytes, format, limits, "upload");
+  } catch (const MeshTooLargeError&) {
+    return "too large";
+  } catch (const std::invalid_argument&) {
+    return "malformed";
+  }
+  return "loaded";
 }
 
 bool Contains(const std::string& text, const std::string& part) {
@@ -84,22 +97,39 @@ TEST(MeshLoader, RefusesEmptyData) {
   EXPECT_TRUE(Contains(none, "no facets")) << none;
 }
 
-// A header that claims 10^8 triangles is refused before assimp allocates anything.
+// A header that claims 10^8 triangles is refused before assimp allocates anything: as
+// malformed when its bytes cannot hold them (a lie or a truncation), as too large when they do.
 TEST(MeshLoader, RefusesAHugeClaimedTriangleCount) {
-  const std::string e = ErrorOf(StlHeader(100'000'000, 100), MeshFormat::kStl);
-  EXPECT_TRUE(Contains(e, "claims 100000000 triangles, more than max_triangles = 5000000")) << e;
-  const std::string ply =
+  const std::string lie = StlHeader(100'000'000, 100);
+  const std::string e = ErrorOf(lie, MeshFormat::kStl);
+  EXPECT_TRUE(Contains(e, "claims 100000000 triangles, which need 5000000084 bytes")) << e;
+  EXPECT_EQ(RefusalOf(lie, MeshFormat::kStl), "malformed");
+  MeshLimits ten;
+  ten.max_triangles = 10;
+  const std::string eleven = StlHeader(11, 11 * 50);
+  EXPECT_TRUE(Contains(ErrorOf(eleven, MeshFormat::kStl, ten),
+                       "binary STL has 11 triangles, more than max_triangles = 10"))
+      << ErrorOf(eleven, MeshFormat::kStl, ten);
+  EXPECT_EQ(RefusalOf(eleven, MeshFormat::kStl, ten), "too large");
+
+  const std::string ply_header =
       "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float "
       "y\nproperty float z\nelement face 100000000\nproperty list uchar int vertex_indices\n"
       "end_header\n";
-  EXPECT_TRUE(Contains(ErrorOf(ply, MeshFormat::kPly), "claims 100000000 faces"))
-      << ErrorOf(ply, MeshFormat::kPly);
+  EXPECT_TRUE(Contains(ErrorOf(ply_header, MeshFormat::kPly), "3 vertices and 100000000 faces"))
+      << ErrorOf(ply_header, MeshFormat::kPly);
+  EXPECT_EQ(RefusalOf(ply_header, MeshFormat::kPly), "malformed");     // no data follows
+  std::string ply_big = ply_header + std::string(9 + 4 * 2000, '\0');  // room for them all
+  ply_big.replace(ply_big.find("face 100000000"), 14, "face 2000");
+  MeshLimits thousand;
+  thousand.max_triangles = 1000;
+  EXPECT_EQ(RefusalOf(ply_big, MeshFormat::kPly, thousand), "too large");
+
   std::string obj;
   for (int i = 0; i < 20; ++i)
     obj += "f 1 2 3\n";
-  MeshLimits limits;
-  limits.max_triangles = 10;
-  EXPECT_TRUE(Contains(ErrorOf(obj, MeshFormat::kObj, limits), "20 face lines"));
+  EXPECT_TRUE(Contains(ErrorOf(obj, MeshFormat::kObj, ten), "20 face lines"));
+  EXPECT_EQ(RefusalOf(obj, MeshFormat::kObj, ten), "too large");
 }
 
 // Malformed bytes: a truncated binary STL, garbage as PLY, garbage as STL.
@@ -130,6 +160,7 @@ TEST(MeshLoader, RefusesOversizedUnknownAndMissing) {
   limits.max_input_bytes = 100;
   EXPECT_TRUE(Contains(ErrorOf(std::string(200, ' '), MeshFormat::kObj, limits),
                        "more than max_input_bytes = 100"));
+  EXPECT_EQ(RefusalOf(std::string(200, ' '), MeshFormat::kObj, limits), "too large");
   try {
     ParseMeshFormat("3ds");
     FAIL() << "no throw";
@@ -152,6 +183,43 @@ TEST(MeshLoader, LoadsAFileByExtension) {
   const ValidatedMesh box = LoadMeshFromFile(path, {});
   std::filesystem::remove(path);
   EXPECT_NEAR(MeshVolumeIntegrals(box.mesh).measure, 0.006, 1e-9);
+}
+
+// Unnamed formats are told from the bytes: every writer's output, a binary STL whose free-form
+// header starts with "solid", an OBJ after comments; text of no format is refused as such.
+TEST(MeshLoader, GuessesTheFormatFromTheBytes) {
+  const TriangleMesh cube = testing::UnitCube();
+  EXPECT_EQ(GuessMeshFormat(WriteBinaryStl(cube)), MeshFormat::kStl);
+  EXPECT_EQ(GuessMeshFormat(WriteAsciiStl(cube)), MeshFormat::kStl);
+  EXPECT_EQ(GuessMeshFormat(WriteObj(cube)), MeshFormat::kObj);
+  EXPECT_EQ(GuessMeshFormat(WriteAsciiPly(cube)), MeshFormat::kPly);
+  std::string solid_header = WriteBinaryStl(cube);
+  solid_header.replace(0, 6, "solid ");
+  EXPECT_EQ(GuessMeshFormat(solid_header), MeshFormat::kStl);
+  EXPECT_EQ(GuessMeshFormat("# exported\n\n  # again\nmtllib a.mtl\nv 0 0 0\n"), MeshFormat::kObj);
+  for (const std::string garbage : {"this is not a mesh", "vertex 1 2 3\nface 1 2 3\n", ""}) {
+    try {
+      GuessMeshFormat(garbage, "upload");
+      ADD_FAILURE() << "no throw for '" << garbage << "'";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_TRUE(Contains(e.what(), "upload: cannot tell the mesh format")) << e.what();
+      EXPECT_FALSE(Contains(e.what(), "claims")) << e.what();
+    }
+  }
+}
+
+// scale_to_m turns a millimetre file into metres before validation: a 50 mm cube, which is
+// 50 m across read as metres (beyond max_extent_m), loads as 0.05 m with 1.25e-4 m^3.
+TEST(MeshLoader, ScalesToMetresBeforeValidating) {
+  const std::string millimetres =
+      WriteBinaryStl(testing::BoxMesh(Eigen::Vector3d::Zero(), Eigen::Vector3d(50, 50, 50)));
+  EXPECT_TRUE(Contains(ErrorOf(millimetres, MeshFormat::kStl), "max_extent_m"));
+  const ValidatedMesh metres = LoadMeshFromBytes(millimetres, MeshFormat::kStl, {}, "mm", 1e-3);
+  EXPECT_NEAR(MeshVolumeIntegrals(metres.mesh).measure, 1.25e-4, 1e-6 * 1.25e-4);
+  EXPECT_THROW(LoadMeshFromBytes(millimetres, MeshFormat::kStl, {}, "mm", std::nan("")),
+               std::invalid_argument);
+  EXPECT_THROW(LoadMeshFromBytes(millimetres, MeshFormat::kStl, {}, "mm", -1.0),
+               std::invalid_argument);
 }
 
 }  // namespace

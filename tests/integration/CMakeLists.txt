@@ -34,9 +34,15 @@ set_tests_properties(integration.python_client PROPERTIES LABELS "integration" T
 graspd_test(integration_service_test SOURCES service_test.cpp DEPS graspd_client graspd_proto
             LABELS integration)
 target_compile_definitions(integration_service_test PRIVATE GRASPD_BINARY="$<TARGET_FILE:graspd>"
-                           TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/plugin/plugins_good")
+                           TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/plugin/plugins_good"
+                           PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins")
 add_dependencies(integration_service_test graspd test_good_style test_good_controller
-                 test_throws_in_plan test_throws_in_create)
+                 test_throws_in_plan test_throws_in_create graspd_all_plugins)
+
+# The service's parts without a server: EvaluateGrasps' trial settings and its bounded event
+# queue, the PNG/JPEG header read before decoding.
+graspd_test(integration_service_parts_test SOURCES service_parts_test.cpp DEPS graspd_service
+            LABELS integration)
 
 # Metrics: the registry and its text format (unit level), and the endpoint of a real graspd
 # scraped after known RPCs, parsed by Debian's python3-prometheus-client.
@@ -68,8 +74,10 @@ foreach(_campaign_test campaign_resume_test campaign_scale_test)
 endforeach()
 
 # The Servo stream: simulated cameras end held, bad frames get statuses, bad setups the right code.
+# zlib writes the PNG that declares a huge image in a few hundred kilobytes.
+find_package(ZLIB REQUIRED)
 graspd_test(integration_servo_test SOURCES servo_test.cpp DEPS graspd_client graspd_proto Eigen3::Eigen
-            LABELS integration)
+            ZLIB::ZLIB LABELS integration)
 target_compile_definitions(integration_servo_test PRIVATE GRASPD_BINARY="$<TARGET_FILE:graspd>"
                            PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins")
 add_dependencies(integration_servo_test graspd graspd_all_plugins)

@@ -33,6 +33,7 @@ namespace v1 = graspd::v1;
 
 const std::string kGraspd = GRASPD_BINARY;
 const std::string kTestPlugins = TEST_PLUGIN_DIR;
+const std::string kPlugins = PLUGIN_DIR;  // the build's grasp styles and controller
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::unique_ptr<client::LocalServer> StartServer(std::vector<std::string> args = {}) {
@@ -252,6 +253,38 @@ std::string NanStl() {
   const float values[12] = {0, 0, 1, NAN, 0, 0, 1, 0, 0, 0, 1, 0};
   std::memcpy(&bytes[84], values, sizeof values);
   return bytes;
+}
+
+// A closed box of `edge` units as OBJ text (outward faces, counter-clockwise).
+std::string CubeObj(double edge = 0.05) {
+  std::ostringstream obj;
+  for (int i = 0; i < 8; ++i)
+    obj << "v " << edge * (i & 1) << ' ' << edge * ((i >> 1) & 1) << ' ' << edge * ((i >> 2) & 1)
+        << '\n';
+  obj << "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
+  return obj.str();
+}
+
+// The same box as ASCII PLY.
+std::string CubePly(double edge = 0.05) {
+  std::ostringstream ply;
+  ply << "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\n"
+         "property float z\nelement face 6\nproperty list uchar int vertex_indices\nend_header\n";
+  for (int i = 0; i < 8; ++i)
+    ply << edge * (i & 1) << ' ' << edge * ((i >> 1) & 1) << ' ' << edge * ((i >> 2) & 1) << '\n';
+  ply << "4 0 2 3 1\n4 4 5 7 6\n4 0 1 5 4\n4 2 6 7 3\n4 0 4 6 2\n4 1 3 7 5\n";
+  return ply.str();
+}
+
+// EvaluateGrasps of the cylinder with the test style, `change` applied to the request.
+grpc::Status EvaluateChanged(v1::GraspService::Stub& stub,
+                             const std::function<void(v1::EvaluateGraspsRequest&)>& change) {
+  v1::EvaluateGraspsRequest r;
+  *r.mutable_object() = Cylinder();
+  *r.add_styles() = Style("graspd.test.good_style");
+  change(r);
+  std::vector<v1::EvaluateGraspsEvent> events;
+  return Evaluate(stub, r, &events);
 }
 
 // Over 30 malformed requests, each answered with the right status and a message naming the
@@ -480,6 +513,61 @@ TEST_F(GraspdService, BadRequestsGetClearErrorsAndTheServerStaysHealthy) {
          std::vector<v1::EvaluateGraspsEvent> events;
          return Evaluate(s, r, &events);
        }},
+      // Every field of the trial protocol is read and checked, none ignored.
+      {"lift height NaN", StatusCode::INVALID_ARGUMENT, "protocol.lift.lift_height_m",
+       [](S& s) {
+         return EvaluateChanged(
+             s, [](auto& r) { r.mutable_protocol()->mutable_lift()->set_lift_height_m(kNaN); });
+       }},
+      {"lift height 2 m", StatusCode::INVALID_ARGUMENT, "protocol.lift.lift_height_m = 2",
+       [](S& s) {
+         return EvaluateChanged(
+             s, [](auto& r) { r.mutable_protocol()->mutable_lift()->set_lift_height_m(2.0); });
+       }},
+      {"negative hold", StatusCode::INVALID_ARGUMENT, "protocol.lift.hold_s = -1",
+       [](S& s) {
+         return EvaluateChanged(
+             s, [](auto& r) { r.mutable_protocol()->mutable_lift()->set_hold_s(-1.0); });
+       }},
+      {"hold of 1e9 s", StatusCode::INVALID_ARGUMENT, "protocol.lift.hold_s",
+       [](S& s) {
+         return EvaluateChanged(
+             s, [](auto& r) { r.mutable_protocol()->mutable_lift()->set_hold_s(1e9); });
+       }},
+      {"shake's lift NaN", StatusCode::INVALID_ARGUMENT, "protocol.shake.lift.hold_s",
+       [](S& s) {
+         return EvaluateChanged(s, [](auto& r) {
+           r.mutable_protocol()->mutable_shake()->mutable_lift()->set_hold_s(kNaN);
+         });
+       }},
+      {"negative shake duration", StatusCode::INVALID_ARGUMENT, "protocol.shake.duration_s",
+       [](S& s) {
+         return EvaluateChanged(
+             s, [](auto& r) { r.mutable_protocol()->mutable_shake()->set_duration_s(-2.0); });
+       }},
+      {"unknown evaluation mode", StatusCode::INVALID_ARGUMENT, "mode = 99",
+       [](S& s) {
+         return EvaluateChanged(s,
+                                [](auto& r) { r.set_mode(static_cast<v1::EvaluationMode>(99)); });
+       }},
+      {"name of 500 characters by object id", StatusCode::INVALID_ARGUMENT, "name",
+       [](S& s) {
+         v1::ObjectSpec o;
+         o.set_object_id("sha256:0000");
+         o.set_name(std::string(500, 'n'));
+         return PlanObject(s, o);
+       }},
+      {"mesh of no format anyone can tell", StatusCode::INVALID_ARGUMENT,
+       "cannot tell the mesh format",
+       [](S& s) { return PlanObject(s, Mesh("this is not a mesh", v1::MESH_FORMAT_UNSPECIFIED)); }},
+      {"unknown mesh format", StatusCode::INVALID_ARGUMENT, "format = 9",
+       [](S& s) { return PlanObject(s, Mesh(CubeObj(), static_cast<v1::MeshFormat>(9))); }},
+      {"NaN mesh scale", StatusCode::INVALID_ARGUMENT, "scale_to_m",
+       [](S& s) {
+         v1::ObjectSpec o = Mesh(CubeObj(), v1::MESH_FORMAT_OBJ);
+         o.mutable_mesh()->set_scale_to_m(kNaN);
+         return PlanObject(s, o);
+       }},
   };
   ASSERT_GE(table.size(), 30u);
   for (const BadRequest& bad : table) {
@@ -491,6 +579,137 @@ TEST_F(GraspdService, BadRequestsGetClearErrorsAndTheServerStaysHealthy) {
   }
   // And it still does real work.
   EXPECT_TRUE(PlanObject(*stub_, Cylinder()).ok());
+}
+
+// The name rule holds for an object already cached: a re-upload with a 500-character name is
+// refused like a first upload.
+TEST_F(GraspdService, LongNameIsRefusedOnACachedReUpload) {
+  v1::UploadObjectRequest upload;
+  *upload.mutable_object() = Cylinder(0.0311);
+  v1::UploadObjectResponse response;
+  ASSERT_TRUE(stub_->UploadObject(Context().get(), upload, &response).ok());
+  upload.mutable_object()->set_name(std::string(500, 'n'));
+  const grpc::Status again = stub_->UploadObject(Context().get(), upload, &response);
+  EXPECT_EQ(again.error_code(), StatusCode::INVALID_ARGUMENT) << again.error_message();
+  EXPECT_NE(again.error_message().find("object.name"), std::string::npos) << again.error_message();
+}
+
+v1::UploadObjectResponse UploadMesh(v1::GraspService::Stub& stub, const v1::ObjectSpec& mesh,
+                                    grpc::Status* status) {
+  v1::UploadObjectRequest upload;
+  *upload.mutable_object() = mesh;
+  v1::UploadObjectResponse response;
+  *status = stub.UploadObject(Context().get(), upload, &response);
+  return response;
+}
+
+// MESH_FORMAT_UNSPECIFIED: the format is told from the bytes (OBJ and PLY here, which were
+// once read as STL and refused).
+TEST_F(GraspdService, UnnamedMeshFormatIsGuessedFromTheBytes) {
+  for (const std::string& bytes : {CubeObj(), CubePly()}) {
+    grpc::Status status;
+    const v1::UploadObjectResponse r =
+        UploadMesh(*stub_, Mesh(bytes, v1::MESH_FORMAT_UNSPECIFIED), &status);
+    ASSERT_TRUE(status.ok()) << status.error_message() << "\n" << bytes.substr(0, 40);
+    EXPECT_NEAR(r.summary().volume_m3(), 1.25e-4, 1e-9);
+  }
+}
+
+// scale_to_m: a box of 50 file units at 1 mm each is 5 cm, 1.25e-4 m^3.
+TEST_F(GraspdService, MeshScaleTurnsFileUnitsIntoMetres) {
+  v1::ObjectSpec mesh = Mesh(CubeObj(50.0), v1::MESH_FORMAT_OBJ);
+  mesh.mutable_mesh()->set_scale_to_m(0.001);
+  grpc::Status status;
+  const v1::UploadObjectResponse r = UploadMesh(*stub_, mesh, &status);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  EXPECT_NEAR(r.summary().volume_m3(), 1.25e-4, 1e-9);
+  EXPECT_NEAR(r.summary().bounding_box_max_m().x(), 0.05, 1e-7);
+}
+
+// A mesh over --max-mesh-triangles is RESOURCE_EXHAUSTED (a limit, as the proto says), and a
+// malformed one is still INVALID_ARGUMENT.
+TEST(GraspdLimits, MeshOverTheTriangleLimitIsResourceExhausted) {
+  auto server = StartServer({"--max-mesh-triangles", "8"});
+  auto stub = v1::GraspService::NewStub(Connect(server->address()));
+  grpc::Status status;
+  UploadMesh(*stub, Mesh(CubeObj(), v1::MESH_FORMAT_OBJ), &status);  // 12 triangles
+  EXPECT_EQ(status.error_code(), StatusCode::RESOURCE_EXHAUSTED) << status.error_message();
+  EXPECT_NE(status.error_message().find("max_triangles = 8"), std::string::npos)
+      << status.error_message();
+  UploadMesh(*stub, Mesh("v 1 2\nf 1 2 3 4 5\n", v1::MESH_FORMAT_OBJ), &status);
+  EXPECT_EQ(status.error_code(), StatusCode::INVALID_ARGUMENT) << status.error_message();
+}
+
+// A style that honours the SDK's cancellation flag stops when its PlanGrasps call passes its
+// deadline: the only worker is free again at once, not when the style would have finished.
+TEST(GraspdLimits, PlanGraspsDeadlineStopsTheStyle) {
+  auto server = StartServer({"--workers", "1"});
+  auto stub = v1::GraspService::NewStub(Connect(server->address()));
+  v1::PlanGraspsRequest slow = PlanOf(Cylinder(), "graspd.test.good_style");
+  (*slow.mutable_styles(0)->mutable_options())["delay_s"].set_number(5.0);
+  v1::PlanGraspsResponse response;
+  EXPECT_EQ(stub->PlanGrasps(Context(0.3).get(), slow, &response).error_code(),
+            StatusCode::DEADLINE_EXCEEDED);
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_TRUE(PlanObject(*stub, Cylinder()).ok());
+  const double waited =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_LT(waited, 2.0) << "the next call waited for the cancelled style";
+}
+
+// The lift protocol's fields reach the trial: a 0.25 m lift with a 0.2 s hold raises the palm
+// 0.25 m (not the preset's 0.1 m) and simulates less time than the preset's 1 s hold.
+TEST(GraspdEvaluation, LiftHeightAndHoldTimeShapeTheTrial) {
+  client::LocalServerOptions options;
+  options.binary = kGraspd;
+  options.extra_args = {"--plugin-dir", kPlugins, "--workers", "2"};
+  client::LocalServer server(options);
+  auto stub = v1::GraspService::NewStub(Connect(server.address()));
+  v1::EvaluateGraspsRequest request;
+  v1::BoxPrimitive* box = request.mutable_object()->mutable_primitive()->mutable_box();
+  box->mutable_size_m()->set_x(0.05);
+  box->mutable_size_m()->set_y(0.07);
+  box->mutable_size_m()->set_z(0.09);
+  request.mutable_object()->set_mass_kg(0.3);
+  *request.add_styles() = Style("graspd.style.base_plane");
+  request.mutable_styles(0)->set_max_candidates(1);
+  request.set_seed(20240601);
+  request.set_trajectory_rate_hz(30);
+  struct Trial {
+    double simulated_s = 0.0, palm_rise_m = 0.0;
+    v1::Outcome outcome = v1::OUTCOME_UNSPECIFIED;
+  };
+  const auto run = [&](double height_m, double hold_s) {
+    request.mutable_protocol()->mutable_lift()->set_lift_height_m(height_m);
+    request.mutable_protocol()->mutable_lift()->set_hold_s(hold_s);
+    std::vector<v1::EvaluateGraspsEvent> events;
+    const grpc::Status status = Evaluate(*stub, request, &events);
+    EXPECT_TRUE(status.ok()) << status.error_message();
+    Trial trial;
+    for (const auto& e : events) {
+      if (!e.has_outcome()) continue;
+      const v1::TrialResult& t = e.outcome().trial();
+      trial.simulated_s = t.simulated_s();
+      trial.outcome = t.outcome();
+      const auto& samples = t.trajectory().samples();
+      if (samples.empty()) continue;
+      double top = samples[0].palm_pose_in_world().position_m().z();
+      for (const auto& sample : samples)
+        top = std::max(top, sample.palm_pose_in_world().position_m().z());
+      trial.palm_rise_m = top - samples[0].palm_pose_in_world().position_m().z();
+    }
+    return trial;
+  };
+  const Trial preset = run(0.0, 0.0);
+  const Trial changed = run(0.25, 0.2);
+  ASSERT_EQ(preset.outcome, v1::OUTCOME_HELD);
+  ASSERT_EQ(changed.outcome, v1::OUTCOME_HELD);
+  std::printf("preset: %.3f s, palm up %.4f m; 0.25 m / 0.2 s: %.3f s, palm up %.4f m\n",
+              preset.simulated_s, preset.palm_rise_m, changed.simulated_s, changed.palm_rise_m);
+  EXPECT_NEAR(preset.palm_rise_m, 0.1, 0.01);
+  EXPECT_NEAR(changed.palm_rise_m, 0.25, 0.01);
+  // 0.8 s less hold, 0.29 s more lift (0.25 m takes 0.5 sqrt(2.5) s).
+  EXPECT_NEAR(preset.simulated_s - changed.simulated_s, 0.8 - (0.5 * std::sqrt(2.5) - 0.5), 0.05);
 }
 
 // A message beyond the server's limit is RESOURCE_EXHAUSTED, and the server goes on.

@@ -2,12 +2,17 @@
 // free loopback port with the build's plugins, driven with the generated C++ stubs.
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 #include <Eigen/Geometry>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "client/local_server.h"
@@ -346,6 +351,184 @@ TEST_F(ServoStream, ControllerOptionOutOfRangeIsInvalidArgument) {
   const grpc::Status status = Exchange({SetupRequest(setup)}, responses);
   EXPECT_EQ(status.error_code(), StatusCode::INVALID_ARGUMENT);
   EXPECT_NE(status.error_message().find("length_scale_m"), std::string::npos);
+}
+
+// A setup alone on a new stream of `stub`: the status the stream ends with.
+grpc::Status SetupAlone(v1::ServoService::Stub& stub, const v1::ServoSetup& setup) {
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+  auto stream = stub.Servo(&context);
+  stream->Write(SetupRequest(setup));
+  stream->WritesDone();
+  v1::ServoResponse response;
+  while (stream->Read(&response)) {
+  }
+  return stream->Finish();
+}
+
+// The simulated cameras' own pose is validated like every other pose: a zero quaternion or a
+// NaN position is INVALID_ARGUMENT naming it (it once aborted the server), and the server
+// goes on serving.
+TEST_F(ServoStream, BadSimulatedCameraPoseIsInvalidArgument) {
+  for (const bool nan_position : {false, true}) {
+    v1::ServoSetup setup = BlockSetup();
+    v1::Pose* camera = setup.mutable_simulated()->mutable_left_camera_pose_in_world();
+    if (nan_position) {
+      camera->mutable_position_m()->set_x(std::nan(""));
+    } else {
+      camera->mutable_orientation();  // all zero
+    }
+    const grpc::Status status = SetupAlone(*stub_, setup);
+    EXPECT_EQ(status.error_code(), StatusCode::INVALID_ARGUMENT) << status.error_message();
+    EXPECT_NE(status.error_message().find("setup.simulated.left_camera_pose_in_world"),
+              std::string::npos)
+        << status.error_message();
+  }
+  v1::ServoSetup good = BlockSetup();
+  PresentObject(server_->address(), good);
+  good.mutable_simulated()->set_use_truth(true);
+  good.set_max_frames(1);
+  EXPECT_TRUE(SetupAlone(*stub_, good).ok()) << "the server stopped serving";
+  stream_->WritesDone();
+}
+
+// SimulatedCameras' fields are checked whatever the pose source: with use_truth the rig is
+// not rendered, but a width of 10 px or a NaN focal length or noise is still refused.
+TEST_F(ServoStream, SimulatedCameraSettingsAreCheckedWithTruthToo) {
+  const std::vector<std::pair<std::function<void(v1::SimulatedCameras&)>, std::string>> cases = {
+      {[](v1::SimulatedCameras& c) { c.set_width_px(10); }, "setup.simulated.width_px = 10"},
+      {[](v1::SimulatedCameras& c) { c.set_focal_px(std::nan("")); }, "setup.simulated.focal_px"},
+      {[](v1::SimulatedCameras& c) { c.set_noise_stddev(std::nan("")); },
+       "setup.simulated.noise_stddev"},
+  };
+  for (const auto& [change, field] : cases) {
+    v1::ServoSetup setup = BlockSetup();
+    setup.mutable_simulated()->set_use_truth(true);
+    change(*setup.mutable_simulated());
+    const grpc::Status status = SetupAlone(*stub_, setup);
+    EXPECT_EQ(status.error_code(), StatusCode::INVALID_ARGUMENT) << field;
+    EXPECT_NE(status.error_message().find(field), std::string::npos) << status.error_message();
+  }
+  stream_->WritesDone();
+}
+
+// A client frame's palm pose and joints are checked: a NaN position, a zero quaternion or a
+// joint beyond its limit makes a bad frame naming the field (it was once replaced silently by
+// the last good value and answered OK).
+TEST_F(ServoStream, BadFrameHandStateIsABadFrame) {
+  v1::ServoSetup setup = BlockSetup();
+  *setup.mutable_calibration() = Rig();
+  std::vector<v1::ServoRequest> requests = {SetupRequest(setup)};
+  v1::ServoRequest frame;
+  for (v1::StereoImage* im : {frame.mutable_frame()->mutable_images()->mutable_left(),
+                              frame.mutable_frame()->mutable_images()->mutable_right()}) {
+    im->set_raw(std::string(64 * 48, '\x10'));
+    im->set_width_px(64);
+    im->set_height_px(48);
+    im->set_channels(1);
+  }
+  v1::ServoRequest nan_palm = frame;
+  nan_palm.mutable_frame()->mutable_palm_pose_in_world()->mutable_position_m()->set_z(std::nan(""));
+  v1::ServoRequest zero_quaternion = frame;
+  zero_quaternion.mutable_frame()->mutable_palm_pose_in_world()->mutable_orientation();
+  v1::ServoRequest bad_joints = frame;
+  for (double proximal : {9.0, 1.0, 1.0})
+    bad_joints.mutable_frame()->mutable_joints()->add_proximal_rad(proximal);
+  requests.insert(requests.end(), {nan_palm, zero_quaternion, bad_joints});
+  std::vector<v1::ServoResponse> responses;
+  const grpc::Status status = Exchange(requests, responses);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  ASSERT_EQ(responses.size(), 4u);
+  const char* fields[] = {"frame 0 palm_pose_in_world.position_m",
+                          "frame 1 palm_pose_in_world.orientation", "frame 2 joints"};
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_TRUE(responses[i].has_frame());
+    EXPECT_EQ(responses[i].frame().status(), v1::FRAME_STATUS_UNDECODABLE)
+        << i << ": " << responses[i].frame().message();
+    EXPECT_NE(responses[i].frame().message().find(fields[i]), std::string::npos)
+        << responses[i].frame().message();
+  }
+  ASSERT_TRUE(responses[3].has_end());
+  EXPECT_EQ(responses[3].end().frames_ok(), 0);
+}
+
+// A grey PNG of `width` x `height` black pixels: a few hundred kilobytes of deflate for
+// 400 MB of pixels.
+std::string BlackPng(std::uint32_t width, std::uint32_t height) {
+  const auto big_endian = [](std::uint32_t v) {
+    return std::string{static_cast<char>(v >> 24), static_cast<char>(v >> 16),
+                       static_cast<char>(v >> 8), static_cast<char>(v)};
+  };
+  const auto chunk = [&](const std::string& type, const std::string& data) {
+    const std::string body = type + data;
+    const auto crc = static_cast<std::uint32_t>(
+        crc32(0, reinterpret_cast<const Bytef*>(body.data()), static_cast<uInt>(body.size())));
+    return big_endian(static_cast<std::uint32_t>(data.size())) + body + big_endian(crc);
+  };
+  z_stream z{};
+  deflateInit(&z, 9);
+  const std::string row(width + 1, '\0');  // filter byte 0, then the pixels
+  std::string idat;
+  std::vector<unsigned char> out(1 << 16);
+  for (std::uint32_t y = 0; y <= height; ++y) {
+    z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(row.data()));
+    z.avail_in = y < height ? static_cast<uInt>(row.size()) : 0;
+    const int flush = y < height ? Z_NO_FLUSH : Z_FINISH;
+    do {
+      z.next_out = out.data();
+      z.avail_out = static_cast<uInt>(out.size());
+      deflate(&z, flush);
+      idat.append(reinterpret_cast<char*>(out.data()), out.size() - z.avail_out);
+    } while (z.avail_out == 0);
+  }
+  deflateEnd(&z);
+  const std::string ihdr = big_endian(width) + big_endian(height) + std::string{8, 0, 0, 0, 0};
+  return std::string("\x89PNG\r\n\x1a\n", 8) + chunk("IHDR", ihdr) + chunk("IDAT", idat) +
+         chunk("IEND", "");
+}
+
+// The server's peak resident memory, kB (VmHWM of /proc/<pid>/status).
+long PeakResidentKb(pid_t pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) return std::stol(line.substr(6));
+  }
+  return -1;
+}
+
+// A PNG declaring 20000 x 20000 px is refused from its header: the server's peak memory does
+// not grow by the 400 MB a decode would allocate (it once decoded first and checked after).
+TEST(ServoImages, HugePngHeaderIsRefusedBeforeDecoding) {
+  client::LocalServerOptions options;
+  options.binary = kGraspd;
+  options.extra_args = {"--plugin-dir", kPlugins, "--workers", "1"};
+  client::LocalServer server(options);
+  auto stub = v1::ServoService::NewStub(
+      grpc::CreateChannel(server.address(), grpc::InsecureChannelCredentials()));
+  v1::ServoSetup setup = BlockSetup();
+  *setup.mutable_calibration() = Rig();
+  v1::ServoRequest frame;
+  const std::string png = BlackPng(20000, 20000);
+  frame.mutable_frame()->mutable_images()->mutable_left()->set_encoded(png);
+  frame.mutable_frame()->mutable_images()->mutable_right()->set_encoded(png);
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(120));
+  auto stream = stub->Servo(&context);
+  ASSERT_TRUE(stream->Write(SetupRequest(setup)));
+  const long before_kb = PeakResidentKb(server.pid());
+  ASSERT_TRUE(stream->Write(frame));
+  v1::ServoResponse response;
+  ASSERT_TRUE(stream->Read(&response));
+  stream->WritesDone();
+  while (stream->Read(&response)) {
+  }
+  EXPECT_TRUE(stream->Finish().ok());
+  const long after_kb = PeakResidentKb(server.pid());
+  std::printf("PNG of %zu bytes for 20000 x 20000 px: server peak %ld -> %ld kB\n", png.size(),
+              before_kb, after_kb);
+  ASSERT_GT(before_kb, 0);
+  EXPECT_LT(after_kb - before_kb, 100 * 1024) << "the server allocated for the declared size";
 }
 
 // A frame before any setup is INVALID_ARGUMENT.
