@@ -22,6 +22,7 @@ graspd_library(graspd_client
     grasp_client.cpp
     health_check.cpp
     local_server.cpp
+    output_file.cpp
     proto_json.cpp
     request_parts.cpp
     result_export.cpp

@@ -100,6 +100,14 @@ CampaignPlan ExpandCampaign(std::shared_ptr<const CampaignSpec> spec) {
                    {"trajectory", TrajectoryCanonical(s)}};
   plan.hash = Sha256Hex(plan.settings.dump());
   plan.poses = SamplePoses(s.poses);
+  const double item_count =
+      static_cast<double>(s.objects.size()) * static_cast<double>(plan.poses.size()) *
+      static_cast<double>(s.styles.size()) * static_cast<double>(s.friction.size());
+  if (item_count > static_cast<double>(kMaxWorkItems)) {
+    throw std::length_error(Cat("campaign '", s.name, "' has ", item_count,
+                                " work items; the limit is ", kMaxWorkItems));
+  }
+  plan.items.reserve(static_cast<std::size_t>(item_count));
 
   std::set<std::string> keys;
   for (std::size_t o = 0; o < s.objects.size(); ++o) {

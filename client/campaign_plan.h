@@ -51,11 +51,13 @@ struct CampaignPlan {
   const std::string& ObjectName(const WorkItem& item) const {
     return spec->objects[item.object_index].name;
   }
+  // The style entry's label (campaign_spec.h): distinct per entry, unlike its plugin.
   const std::string& StyleName(const WorkItem& item) const {
-    return spec->styles[item.style_index].selection.plugin();
+    return spec->styles[item.style_index].label;
   }
 };
 
+// @throws std::length_error above kMaxWorkItems items (ParseCampaign refuses such files first).
 CampaignPlan ExpandCampaign(std::shared_ptr<const CampaignSpec> spec);
 
 // The EvaluateGrasps request of one item (built on demand: mesh bytes are copied per call, not

@@ -95,7 +95,9 @@ ResultRow MakeResultRow(const CampaignPlan& plan, const WorkItem& item,
   ResultRow row;
   row.item_key = item.key;
   row.object = plan.ObjectName(item);
-  row.style = candidate.style().empty() ? plan.StyleName(item) : candidate.style();
+  // The entry's label, not the candidate's plugin: two entries of one plugin with different
+  // options must stay apart in summaries and exports (the plugin is in candidate_json).
+  row.style = plan.StyleName(item);
   row.candidate_index = candidate.index();
   row.friction = item.friction;
   row.pose_id = plan.poses[item.pose_index].id;

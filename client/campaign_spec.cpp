@@ -1,6 +1,7 @@
 #include "client/campaign_spec.h"
 
 #include <filesystem>
+#include <map>
 #include <set>
 
 #include "server/common/strings.h"
@@ -83,6 +84,64 @@ PoseSampling ReadPoses(const YamlValue& value, uint64_t campaign_seed) {
   return poses;
 }
 
+// Refuses a work list above kMaxWorkItems before it is expanded (and allocated).
+void CheckWorkItemCount(const YamlValue& root, const CampaignSpec& spec) {
+  const std::size_t counts[] = {spec.objects.size(), static_cast<std::size_t>(spec.poses.count),
+                                spec.styles.size(), spec.friction.size()};
+  double items = 1.0;  // a double: the product of long lists must not wrap around
+  for (std::size_t count : counts)
+    items *= static_cast<double>(count);
+  if (items <= static_cast<double>(kMaxWorkItems)) return;
+  const std::string total =
+      items < 1e18 ? std::to_string(static_cast<unsigned long long>(items)) : Cat(items);
+  root.Fail(Cat("the campaign expands to ", counts[0], " objects x ", counts[1], " poses x ",
+                counts[2], " styles x ", counts[3], " friction values = ", total,
+                " work items; the limit is ", kMaxWorkItems,
+                ": split it into several campaign files"));
+}
+
+// The settings of a style entry other than its plugin, as "max_candidates=3,width=0.1".
+std::string DescribeSettings(const nlohmann::json& canonical) {
+  std::string text;
+  auto add = [&](const std::string& name, const json& value) {
+    text += Cat(text.empty() ? "" : ",", name, "=",
+                value.is_string() ? Cat("'", value.get<std::string>(), "'") : value.dump());
+  };
+  if (canonical.contains("max_candidates")) add("max_candidates", canonical["max_candidates"]);
+  if (canonical.contains("options")) {
+    for (const auto& [name, typed] : canonical["options"].items()) {
+      // {"number": 2.0} -> its value
+      if (!typed.empty()) add(name, typed.begin().value());
+    }
+  }
+  return text;
+}
+
+// Gives every style entry without a label: its plugin's name when the plugin is listed once,
+// else the name plus the entry's settings; then refuses two entries with one label, which
+// would merge their rows in summaries and exports.
+void LabelStyles(const YamlValue& styles, std::vector<StyleEntry>* entries) {
+  std::map<std::string, int> per_plugin;
+  for (const StyleEntry& entry : *entries)
+    ++per_plugin[entry.selection.plugin()];
+  std::map<std::string, std::size_t> labelled;
+  for (std::size_t i = 0; i < entries->size(); ++i) {
+    StyleEntry& entry = (*entries)[i];
+    if (entry.label.empty()) {
+      entry.label = entry.selection.plugin();
+      const std::string settings = DescribeSettings(entry.canonical);
+      if (per_plugin[entry.selection.plugin()] > 1 && !settings.empty()) {
+        entry.label += "[" + settings + "]";
+      }
+    }
+    auto [first, inserted] = labelled.emplace(entry.label, i);
+    if (!inserted) {
+      styles.At(i).Fail(Cat("styles[", first->second, "] has the same label '", entry.label,
+                            "'; give each entry its own label: key"));
+    }
+  }
+}
+
 }  // namespace
 
 CampaignSpec ParseCampaign(const YamlValue& root, const std::string& base_dir) {
@@ -92,6 +151,7 @@ CampaignSpec ParseCampaign(const YamlValue& root, const std::string& base_dir) {
                     "friction", "protocol", "trajectory"});
   CampaignSpec spec;
   spec.source_path = root.source();
+  spec.absolute_source_path = root.source();
   if (!root["campaign"].defined()) root.Fail("missing key 'campaign' (the campaign's name)");
   spec.name = root["campaign"].AsString();
   if (spec.name.empty()) root["campaign"].Fail("the name is empty");
@@ -132,6 +192,7 @@ CampaignSpec ParseCampaign(const YamlValue& root, const std::string& base_dir) {
     }
     spec.styles.push_back(std::move(entry));
   }
+  LabelStyles(styles, &spec.styles);
 
   if (root["friction"].defined()) {
     spec.friction = root["friction"].AsDoubleList();
@@ -161,13 +222,16 @@ CampaignSpec ParseCampaign(const YamlValue& root, const std::string& base_dir) {
       spec.max_trajectory_samples = static_cast<int32_t>(samples);
     }
   }
+  CheckWorkItemCount(root, spec);
   return spec;
 }
 
 CampaignSpec LoadCampaignFile(const std::string& path) {
   YamlValue root = YamlValue::ParseFile(path);
   std::string base_dir = std::filesystem::path(path).parent_path().string();
-  return ParseCampaign(root, base_dir);
+  CampaignSpec spec = ParseCampaign(root, base_dir);
+  spec.absolute_source_path = std::filesystem::absolute(path).lexically_normal().string();
+  return spec;
 }
 
 }  // namespace graspd::client

@@ -14,11 +14,15 @@
 //   poses: {count: 3, seed: 7, x_m: [-0.01, 0.01], y_m: 0, z_m: 0, yaw_rad: [0, 6.283]}
 //     # or a list: [{position_m: [x, y, z], yaw_rad: a}, ...]; absent: one identity pose
 //   styles: [graspd.style.three_point, {plugin: graspd.style.parallel, max_candidates: 2,
-//            options: {some_option: 0.01}}]
+//            options: {finger_offset_m: 0.03}, label: parallel-wide}]
+//     # label (optional) names the entry in summaries, exports and reports. Without one an
+//     # entry is its plugin's name, or, when the plugin is listed more than once, the name plus
+//     # its settings: graspd.style.three_point[max_candidates=3]
 //   friction: [0.5, 0.8]          # hand-object Coulomb mu per work item; absent: [0.8]
 //   protocol: {lift: {lift_height_m: 0.1, hold_s: 1}, thresholds: {...}, time_step_s: 0.004}
 //   trajectory: {rate_hz: 0, max_samples: 2000}   # rate 0: no trajectories stored
 //
+// The work list (objects x poses x styles x friction) may hold at most kMaxWorkItems items.
 // Units are SI, as on the wire. Poses place the object in the world (X_WO): position in
 // metres, yaw in radians about world +z.
 #pragma once
@@ -31,6 +35,11 @@
 #include "client/yaml_reader.h"
 
 namespace graspd::client {
+
+// The most work items a campaign expands to. Each item carries its canonical JSON (a few kB),
+// so this bounds the client's memory; a bigger study is several campaign files (or --shard of
+// one that fits).
+inline constexpr std::size_t kMaxWorkItems = 100000;
 
 // [low, high] in the unit of the field that holds it; low == high is a fixed value.
 struct ValueRange {
@@ -63,7 +72,10 @@ struct CampaignSpec {
   ProtocolEntry protocol;
   double trajectory_rate_hz = 0.0;
   int32_t max_trajectory_samples = 0;
-  std::string source_path;  // for messages only; not part of the campaign's identity
+  std::string source_path;  // as given, for messages; not part of the campaign's identity
+  // The file as an absolute path (source_path when not read from a file): stored in the
+  // results database, so the report finds the file and its meshes from any folder.
+  std::string absolute_source_path;
 };
 
 // @throws YamlError naming file, line, column and key for any problem.

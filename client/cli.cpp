@@ -260,6 +260,13 @@ int RunGraspctl(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
+    // CLI11 says "A subcommand is required" for `graspctl bogus`: name the word instead.
+    const std::vector<std::string> left = app.remaining();
+    if (app.get_subcommands().empty() && !left.empty() && !left.front().starts_with('-')) {
+      std::fprintf(stderr, "graspctl: unknown subcommand '%s'; graspctl --help lists them\n",
+                   left.front().c_str());
+      return kExitUsage;
+    }
     return app.exit(error) == 0 ? kExitOk : kExitUsage;
   }
 

@@ -52,6 +52,10 @@ Shorthand ParseShorthand(const std::string& text, const std::string& flag) {
       throw UsageError(Cat(flag, " '", text, "': expected key=value, got '", field, "'"));
     }
     std::string key = field.substr(0, equals);
+    const YAML::Node& fields = shorthand.fields;  // const: a lookup must not insert the key
+    if (fields[key]) {  // assigning again would silently drop the first value
+      throw UsageError(Cat(flag, " '", text, "': the key ", key, " is given twice"));
+    }
     try {
       shorthand.fields[key] = YAML::Load(field.substr(equals + 1));
     } catch (const YAML::Exception& e) {

@@ -290,10 +290,16 @@ nlohmann::json OptionValueToJson(const v1::OptionValue& value) {
 StyleEntry ParseStyle(const YamlValue& value) {
   StyleEntry entry;
   entry.canonical = json::object();
+  entry.location = value.Where();
   if (value.is_scalar()) {
     entry.selection.set_plugin(value.AsString());
   } else {
-    value.RequireKeys({"plugin", "max_candidates", "options"});
+    value.RequireKeys({"plugin", "max_candidates", "options", "label"});
+    if (value["label"].defined()) {
+      entry.label = value["label"].AsString();
+      if (entry.label.empty()) value["label"].Fail("the label is empty");
+      if (entry.label.size() > 128) value["label"].Fail("at most 128 characters");
+    }
     if (!value["plugin"].defined()) value.Fail("missing key 'plugin'");
     entry.selection.set_plugin(value["plugin"].AsString());
     if (value["max_candidates"].defined()) {
@@ -311,6 +317,7 @@ StyleEntry ParseStyle(const YamlValue& value) {
         v1::OptionValue option = ParseOptionValue(options[key]);
         canonical_options[key] = OptionValueToJson(option);
         (*entry.selection.mutable_options())[key] = option;
+        entry.option_locations[key] = options[key].Where();
       }
       entry.canonical["options"] = canonical_options;
     }
@@ -322,23 +329,28 @@ StyleEntry ParseStyle(const YamlValue& value) {
 
 namespace {
 
-// Reads optional numeric fields of a protocol part into `set(name, value)` and `canonical`.
+// The optional numeric fields `keys` of a protocol part, into `set(name, value)` and
+// `canonical`. A mapping or a list where a number is expected is an error, never skipped.
 template <typename Setter>
-void ReadNumbers(const YamlValue& value, std::initializer_list<std::string_view> keys,
-                 json* canonical, Setter set) {
-  if (!value.defined()) {
-    *canonical = json::object();
-    return;
-  }
-  value.RequireKeys(keys);
-  *canonical = json::object();
+void ReadNumberFields(const YamlValue& value, std::initializer_list<std::string_view> keys,
+                      json* canonical, Setter set) {
   for (std::string_view key : keys) {
-    if (!value[key].defined() || value[key].is_map()) continue;
+    if (!value[key].defined()) continue;
     double number = value[key].AsDouble();
     if (number < 0.0) value[key].Fail(Cat("must not be negative, got ", number));
     set(key, number);
     (*canonical)[std::string(key)] = number;
   }
+}
+
+// A protocol part whose keys are all numeric fields.
+template <typename Setter>
+void ReadNumbers(const YamlValue& value, std::initializer_list<std::string_view> keys,
+                 json* canonical, Setter set) {
+  *canonical = json::object();
+  if (!value.defined()) return;
+  value.RequireKeys(keys);
+  ReadNumberFields(value, keys, canonical, set);
 }
 
 void ReadLift(const YamlValue& value, v1::LiftProtocol* lift, json* canonical) {
@@ -378,12 +390,17 @@ ProtocolEntry ParseProtocol(const YamlValue& value) {
     ReadLift(parameters, protocol.mutable_lift(), &canonical_parameters);
   } else if (kind == "shake") {
     v1::ShakeProtocol* shake = protocol.mutable_shake();
-    ReadNumbers(parameters, {"lift", "amplitude_m", "frequency_hz", "duration_s"},
-                &canonical_parameters, [shake](std::string_view key, double number) {
-                  if (key == "amplitude_m") shake->set_amplitude_m(number);
-                  if (key == "frequency_hz") shake->set_frequency_hz(number);
-                  if (key == "duration_s") shake->set_duration_s(number);
-                });
+    canonical_parameters = json::object();
+    if (parameters.defined()) {
+      // `lift` is a mapping of its own (read below); the other keys are numbers.
+      parameters.RequireKeys({"lift", "amplitude_m", "frequency_hz", "duration_s"});
+      ReadNumberFields(parameters, {"amplitude_m", "frequency_hz", "duration_s"},
+                       &canonical_parameters, [shake](std::string_view key, double number) {
+                         if (key == "amplitude_m") shake->set_amplitude_m(number);
+                         if (key == "frequency_hz") shake->set_frequency_hz(number);
+                         if (key == "duration_s") shake->set_duration_s(number);
+                       });
+    }
     if (parameters["lift"].defined()) {
       json lift;
       ReadLift(parameters["lift"], shake->mutable_lift(), &lift);

@@ -9,6 +9,7 @@
 // different places agree.
 #pragma once
 
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -41,10 +42,17 @@ ObjectEntry ParseObject(const YamlValue& value, const std::string& base_dir);
 
 struct StyleEntry {
   v1::StyleSelection selection;
-  nlohmann::json canonical;
+  nlohmann::json canonical;  // plugin, max_candidates, options; never the label
+  // The entry's name in summaries, exports and reports; campaign_spec.h gives every entry a
+  // distinct one. Presentation only: not part of the canonical form, so not of any key.
+  std::string label;
+  // Where the entry and each of its options are in the file ("file:line:col: path"), for
+  // checks against the server's plugin list after reading.
+  std::string location;
+  std::map<std::string, std::string> option_locations;
 };
 
-// A plugin name, or {plugin, max_candidates, options: {name: value}}. @throws YamlError.
+// A plugin name, or {plugin, max_candidates, options: {name: value}, label}. @throws YamlError.
 StyleEntry ParseStyle(const YamlValue& value);
 
 // A typed option: a plain scalar is a flag (true/false), an integer, a number or text, in that

@@ -1,10 +1,9 @@
 #include "client/result_export.h"
 
-#include <fstream>
-#include <iostream>
 #include <set>
 
 #include "client/exit_codes.h"
+#include "client/output_file.h"
 #include "client/summary.h"
 #include "server/common/strings.h"
 
@@ -19,21 +18,6 @@ std::string NumberText(const json& value) {
   if (value.is_boolean()) return value.get<bool>() ? "1" : "0";
   if (value.is_string()) return value.get<std::string>();
   return value.is_null() ? "" : value.dump();
-}
-
-template <typename Write>
-void WriteTo(const std::string& path, Write write) {
-  if (path.empty()) return;
-  if (path == "-") {
-    write(std::cout);
-    std::cout.flush();
-    return;
-  }
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw UsageError(Cat("cannot write '", path, "'"));
-  write(out);
-  out.close();
-  if (!out) throw UsageError(Cat("writing '", path, "' failed"));
 }
 
 }  // namespace
@@ -116,10 +100,12 @@ nlohmann::json ResultsToJson(const std::optional<CampaignRecord>& campaign,
 void ExportResults(ResultStore& store, const std::string& csv_path, const std::string& json_path,
                    bool with_trajectories) {
   std::vector<ResultRow> rows = store.LoadResults(with_trajectories);
-  WriteTo(csv_path, [&](std::ostream& out) { WriteResultsCsv(out, rows); });
+  if (!csv_path.empty()) {
+    WriteOutputFile(csv_path, [&](std::ostream& out) { WriteResultsCsv(out, rows); });
+  }
   if (!json_path.empty()) {
     json document = ResultsToJson(store.LoadCampaign(), store.LoadItems(), rows);
-    WriteTo(json_path, [&](std::ostream& out) { out << document.dump(2) << '\n'; });
+    WriteOutputFile(json_path, [&](std::ostream& out) { out << document.dump(2) << '\n'; });
   }
 }
 

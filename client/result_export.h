@@ -22,8 +22,8 @@ nlohmann::json ResultsToJson(const std::optional<CampaignRecord>& campaign,
                              const std::vector<StoredItem>& items,
                              const std::vector<ResultRow>& rows);
 
-// Writes the files ("-" is stdout; empty skips). @throws CommandError(kExitUsage) if a file
-// cannot be written.
+// Writes the files ("-" is stdout; empty skips), each whole or not at all (output_file.h).
+// @throws CommandError(kExitUsage) if a file cannot be written.
 void ExportResults(ResultStore& store, const std::string& csv_path, const std::string& json_path,
                    bool with_trajectories);
 

@@ -1,6 +1,9 @@
 #include "client/result_store.h"
 
+#include <sqlite3.h>
+
 #include <filesystem>
+#include <set>
 
 #include "client/exit_codes.h"
 #include "server/common/strings.h"
@@ -71,27 +74,144 @@ std::string ShortHash(const std::string& hash) {
   return hash.substr(0, 12);
 }
 
+std::string AnotherCampaignMessage(const std::string& db_path, const std::string& name,
+                                   const std::string& hash, const CampaignPlan& plan) {
+  return Cat("database '", db_path, "' holds campaign '", name, "' (", ShortHash(hash), "); '",
+             plan.spec->source_path, "' is campaign '", plan.spec->name, "' (",
+             ShortHash(plan.hash),
+             "). Use another --db, or --force to replace it (results of work items both "
+             "campaigns share are kept)");
+}
+
+using FileContents = ResultStore::FileContents;
+
+// What a database file holds, read without writing: no tables (a new or 0-byte file), a
+// results database of this schema version, or something else. @throws SqliteError for a
+// file that is not SQLite, CommandError(kExitDatabase) for another schema version.
+FileContents Inspect(SqliteDatabase& db, std::string* tables) {
+  SqliteStatement select(db,
+                         "SELECT name FROM sqlite_master WHERE type = 'table' AND name NOT LIKE "
+                         "'sqlite_%' ORDER BY name");
+  std::set<std::string> names;
+  while (select.Step())
+    names.insert(select.Text(0));
+  for (const std::string& name : names)
+    *tables += (tables->empty() ? "" : ", ") + name;
+  if (names.empty()) return FileContents::kNoTables;
+  for (const char* ours : {"meta", "campaign", "work_items", "results"}) {
+    if (!names.count(ours)) return FileContents::kOther;
+  }
+  SqliteStatement version(db, "SELECT value FROM meta WHERE key = 'schema_version'");
+  if (!version.Step()) return FileContents::kOther;
+  if (version.Text(0) != std::to_string(kSchemaVersion)) {
+    throw DatabaseError(Cat(db.path(), ": results schema version ", version.Text(0),
+                            ", this graspctl reads version ", kSchemaVersion));
+  }
+  return FileContents::kResults;
+}
+
+[[noreturn]] void RefuseOtherContents(const std::string& path, const std::string& tables) {
+  throw DatabaseError(Cat("'", path, "' is not a graspctl results database (it holds tables ",
+                          tables, "); give a results database, or another file for a new one"));
+}
+
+bool HasCampaign(SqliteDatabase& db) {
+  SqliteStatement select(db, "SELECT 1 FROM campaign WHERE id = 1");
+  return select.Step();
+}
+
 }  // namespace
 
-std::unique_ptr<ResultStore> ResultStore::Open(const std::string& path, bool create) {
-  if (!create && !std::filesystem::exists(path)) {
-    throw DatabaseError(Cat("no results database at '", path, "'"));
-  }
+std::unique_ptr<ResultStore> ResultStore::Open(const std::string& path) {
   try {
-    return std::unique_ptr<ResultStore>(new ResultStore(path, create));
+    std::unique_ptr<ResultStore> store(new ResultStore(path, SqliteOpenMode::kCreate));
+    store->PrepareForWriting();
+    return store;
   } catch (const SqliteError& e) {
     throw DatabaseError(e.what());
   }
 }
 
-ResultStore::ResultStore(const std::string& path, bool create) : db_(path, create) {
+std::unique_ptr<ResultStore> ResultStore::OpenReadOnly(const std::string& path,
+                                                       bool require_campaign) {
+  std::error_code error;
+  if (!std::filesystem::exists(path, error)) {
+    if (!require_campaign) return nullptr;
+    throw DatabaseError(Cat("no results database at '", path, "'"));
+  }
+  try {
+    std::string tables;
+    FileContents contents = FileContents::kOther;
+    std::unique_ptr<ResultStore> store = OpenInspected(path, &contents, &tables);
+    if (contents == FileContents::kOther) RefuseOtherContents(path, tables);
+    const bool has_campaign = contents == FileContents::kResults && HasCampaign(store->db_);
+    if (require_campaign && !has_campaign) {
+      throw DatabaseError(
+          Cat("'", path, "' holds no graspd campaign (",
+              contents == FileContents::kNoTables ? "it is empty" : "no campaign was stored",
+              "); run graspctl campaign into it first"));
+    }
+    if (contents == FileContents::kNoTables) return nullptr;
+    return store;
+  } catch (const SqliteError& e) {
+    throw DatabaseError(e.what());
+  }
+}
+
+std::unique_ptr<ResultStore> ResultStore::OpenInspected(const std::string& path,
+                                                        FileContents* contents,
+                                                        std::string* tables) {
+  std::error_code ignored;
+  const bool had_wal = std::filesystem::exists(path + "-wal", ignored);
+  std::unique_ptr<ResultStore> store(new ResultStore(path, SqliteOpenMode::kReadOnly));
+  if (!had_wal) store->wal_cleanup_.path = path;
+  try {
+    *contents = Inspect(store->db_, tables);
+    return store;
+  } catch (const SqliteError&) {
+    const int code = store->db_.extended_error_code() & 0xFF;
+    const std::string message = sqlite3_errmsg(store->db_.handle());
+    // A WAL database whose folder does not take a -shm file (a read-only share). Without a
+    // -wal file no writer has anything the main file lacks, so it can be read as it is.
+    if (had_wal || (code != SQLITE_READONLY && code != SQLITE_CANTOPEN)) {
+      throw DatabaseError(Cat("'", path, "' is not a usable results database (", message, ")"));
+    }
+  }
+  store.reset(new ResultStore(path, SqliteOpenMode::kReadOnlyImmutable));
+  try {
+    *contents = Inspect(store->db_, tables);
+  } catch (const SqliteError&) {
+    throw DatabaseError(Cat("'", path, "' is not a usable results database (",
+                            sqlite3_errmsg(store->db_.handle()), ")"));
+  }
+  return store;
+}
+
+ResultStore::ResultStore(const std::string& path, SqliteOpenMode mode) : db_(path, mode) {}
+
+ResultStore::WalCompanionCleanup::~WalCompanionCleanup() {
+  std::error_code ignored;
+  if (path.empty() || !std::filesystem::exists(path + "-wal", ignored)) return;
+  try {
+    SqliteDatabase closing(path, SqliteOpenMode::kReadWrite);
+    SqliteStatement(closing, "PRAGMA schema_version").Step();  // opens the WAL, to close it
+  } catch (const SqliteError&) {
+    // A read-only file: the companions stay, as with any read-only SQLite reader.
+  }
+}
+
+void ResultStore::PrepareForWriting() {
+  // Looked at first, before the switch to WAL rewrites the file's header: another program's
+  // database must be left exactly as it was.
+  std::string tables;
+  if (Inspect(db_, &tables) == FileContents::kOther) RefuseOtherContents(db_.path(), tables);
   // WAL: a crash cannot corrupt committed transactions, and exports can read while a campaign
   // writes. synchronous=NORMAL keeps every commit across a process kill (only a power loss may
   // drop the last ones, never corrupt them).
   {
     SqliteStatement journal(db_, "PRAGMA journal_mode=WAL");
     if (!journal.Step() || journal.Text(0) != "wal") {
-      throw SqliteError(Cat(path, ": cannot switch the database to WAL mode"));
+      throw SqliteError(Cat(db_.path(), ": cannot switch the database to WAL mode"));
     }
   }
   db_.Execute("PRAGMA synchronous=NORMAL; PRAGMA foreign_keys=ON;");  // busy timeout: sqlite.h
@@ -113,6 +233,22 @@ void ResultStore::CreateSchema() {
   }
 }
 
+bool ResultStore::HoldsCampaignOf(const CampaignPlan& plan, bool force) {
+  std::lock_guard lock(mutex_);
+  try {
+    SqliteStatement current(db_, "SELECT name, hash FROM campaign WHERE id = 1");
+    if (!current.Step()) return false;
+    if (current.Text(1) == plan.hash) return true;
+    if (!force) {
+      throw DatabaseError(
+          AnotherCampaignMessage(db_.path(), current.Text(0), current.Text(1), plan));
+    }
+    return false;
+  } catch (const SqliteError& e) {
+    throw DatabaseError(e.what());
+  }
+}
+
 AdoptOutcome ResultStore::AdoptCampaign(const CampaignPlan& plan, bool force) {
   std::lock_guard lock(mutex_);
   AdoptOutcome outcome;
@@ -128,7 +264,7 @@ AdoptOutcome ResultStore::AdoptCampaign(const CampaignPlan& plan, bool force) {
       insert.Bind(1, std::string_view(plan.spec->name))
           .Bind(2, std::string_view(plan.hash))
           .Bind(3, std::string_view(settings))
-          .Bind(4, std::string_view(plan.spec->source_path))
+          .Bind(4, std::string_view(plan.spec->absolute_source_path))
           .Run();
       outcome.created = true;
       transaction.Commit();
@@ -138,13 +274,7 @@ AdoptOutcome ResultStore::AdoptCampaign(const CampaignPlan& plan, bool force) {
     const std::string hash = current.Text(1);
     current.Reset();
     if (hash == plan.hash) return outcome;
-    if (!force) {
-      throw DatabaseError(Cat("database '", db_.path(), "' holds campaign '", name, "' (",
-                              ShortHash(hash), "); '", plan.spec->source_path, "' is campaign '",
-                              plan.spec->name, "' (", ShortHash(plan.hash),
-                              "). Use another --db, or --force to replace it (results of work "
-                              "items both campaigns share are kept)"));
-    }
+    if (!force) throw DatabaseError(AnotherCampaignMessage(db_.path(), name, hash, plan));
     db_.Execute(
         "CREATE TEMP TABLE IF NOT EXISTS adopted_keys(key TEXT PRIMARY KEY);"
         "DELETE FROM adopted_keys;");
@@ -162,7 +292,7 @@ AdoptOutcome ResultStore::AdoptCampaign(const CampaignPlan& plan, bool force) {
     update.Bind(1, std::string_view(plan.spec->name))
         .Bind(2, std::string_view(plan.hash))
         .Bind(3, std::string_view(settings))
-        .Bind(4, std::string_view(plan.spec->source_path))
+        .Bind(4, std::string_view(plan.spec->absolute_source_path))
         .Run();
     outcome.replaced = true;
     transaction.Commit();
@@ -177,11 +307,13 @@ void ResultStore::RegisterItems(const CampaignPlan& plan,
   std::lock_guard lock(mutex_);
   try {
     SqliteTransaction transaction(db_);
-    // seq follows the current plan (a --force adoption may have renumbered the work list).
+    // seq follows the current plan (a --force adoption may have renumbered the work list), and
+    // so does the style label (presentation only: a new label: key keeps the item's results).
     SqliteStatement insert(
         db_,
         "INSERT INTO work_items(key, seq, object, style, pose_id, friction, spec) "
-        "VALUES (?, ?, ?, ?, ?, ?, ?) ON CONFLICT(key) DO UPDATE SET seq = excluded.seq");
+        "VALUES (?, ?, ?, ?, ?, ?, ?) "
+        "ON CONFLICT(key) DO UPDATE SET seq = excluded.seq, style = excluded.style");
     for (const WorkItem* item : items) {
       insert.Bind(1, std::string_view(item->key))
           .Bind(2, item->seq)
@@ -387,7 +519,7 @@ std::vector<ResultRow> ResultStore::LoadResults(bool with_trajectories) {
   std::lock_guard lock(mutex_);
   std::vector<ResultRow> rows;
   SqliteStatement select(
-      db_, Cat("SELECT r.item_key, r.object, r.style, r.candidate_index, r.friction, r.pose_id, "
+      db_, Cat("SELECT r.item_key, r.object, w.style, r.candidate_index, r.friction, r.pose_id, "
                "r.outcome, r.reason, r.score, r.reachable, r.metrics, r.candidate, ",
                with_trajectories ? "r.trajectory" : "NULL",
                " FROM results r JOIN work_items w ON w.key = r.item_key "
@@ -418,6 +550,12 @@ int64_t ResultStore::CountResults() {
   SqliteStatement count(db_, "SELECT COUNT(*) FROM results");
   count.Step();
   return count.Int(0);
+}
+
+void RemoveDatabaseFiles(const std::string& path) {
+  std::error_code ignored;
+  for (const char* suffix : {"", "-wal", "-shm", "-journal"})
+    std::filesystem::remove(path + suffix, ignored);
 }
 
 bool IsSuccessfulGrasp(const ResultRow& row) {

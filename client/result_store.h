@@ -48,6 +48,10 @@ struct ResultRow {
   std::optional<std::string> trajectory_json;         // the Trajectory, JSON, if recorded
 };
 
+// Removes a database file and its -wal, -shm and -journal companions (a database this
+// graspctl created and must not leave behind). No error if they are missing.
+void RemoveDatabaseFiles(const std::string& path);
+
 // Whether a trial counts as a successful grasp: a physics trial that HELD the object, or a
 // kinematic closure whose real contacts are in force closure (kinematic mode has no "held").
 bool IsSuccessfulGrasp(const ResultRow& row);
@@ -101,15 +105,34 @@ struct MergeOutcome {
 
 class ResultStore {
  public:
-  // create false: the file must exist (export, summary). @throws CommandError(kExitDatabase).
-  static std::unique_ptr<ResultStore> Open(const std::string& path, bool create = true);
+  // What a database file holds: no tables yet (a new or 0-byte file), a results database, or
+  // another program's tables.
+  enum class FileContents { kNoTables, kResults, kOther };
+
+  // Read-write, the file created if missing (campaign, merge). A file that holds tables of
+  // something else is refused and left as it was. @throws CommandError(kExitDatabase).
+  static std::unique_ptr<ResultStore> Open(const std::string& path);
+  // For reading only (export, summary, report, view, render; campaign's look before it binds a
+  // database): nothing is created or changed (no schema, no switch to WAL), so a foreign file
+  // stays as it was and a read-only file can be read. @throws CommandError(kExitDatabase) if
+  // the file is missing, not SQLite, holds something else, has another schema version or,
+  // with require_campaign, holds no campaign. Without require_campaign a missing file or one
+  // without tables yet (0 bytes) is nullptr: there is nothing in it to read.
+  static std::unique_ptr<ResultStore> OpenReadOnly(const std::string& path,
+                                                   bool require_campaign = true);
+
+  // True if the database holds `plan`'s campaign, false if it holds none. @throws
+  // CommandError(kExitDatabase) as AdoptCampaign does when it holds another one and !force.
+  // Writes nothing: campaign checks it before anything is validated or run.
+  bool HoldsCampaignOf(const CampaignPlan& plan, bool force);
 
   // Binds the database to `plan`'s campaign. A database holding another campaign is refused
   // (CommandError kExitDatabase naming both) unless `force`: then the campaign is replaced and
   // the old work items not in `plan` are deleted with their results; items with the same key
   // are the same work (campaign_plan.h) and keep their results.
   AdoptOutcome AdoptCampaign(const CampaignPlan& plan, bool force);
-  // Adds `items` as pending unless present; one transaction.
+  // Adds `items` as pending unless present (present ones take the plan's seq and style
+  // label); one transaction.
   void RegisterItems(const CampaignPlan& plan, const std::vector<const WorkItem*>& items);
 
   std::set<std::string> DoneKeys();
@@ -126,16 +149,32 @@ class ResultStore {
   MergeOutcome MergeFrom(const std::string& source_path);
 
   std::optional<CampaignRecord> LoadCampaign();
-  std::vector<StoredItem> LoadItems();                         // in seq order
-  std::vector<ResultRow> LoadResults(bool with_trajectories);  // by item seq, candidate index
+  std::vector<StoredItem> LoadItems();  // in seq order
+  // By item seq and candidate index; `style` is the item's current label (work_items.style).
+  std::vector<ResultRow> LoadResults(bool with_trajectories);
   int64_t CountResults();
   const std::string& path() const { return db_.path(); }
 
  private:
-  explicit ResultStore(const std::string& path, bool create);
+  ResultStore(const std::string& path, SqliteOpenMode mode);
+  // A read-only store of `path` and what it holds. @throws CommandError(kExitDatabase).
+  static std::unique_ptr<ResultStore> OpenInspected(const std::string& path, FileContents* contents,
+                                                    std::string* tables);
+  void PrepareForWriting();
   void CreateSchema();
 
+  // A read-only connection to a WAL database creates its -wal and -shm files but, unable to
+  // checkpoint, cannot delete them as the last connection's close does. If this store's
+  // connection brought them, one read-write open and close once it has closed lets SQLite
+  // decide as usual (removed unless another connection still uses them); the main file's
+  // content is not changed. Declared before db_, so it runs after db_ has closed.
+  struct WalCompanionCleanup {
+    std::string path;  // empty: nothing to clean
+    ~WalCompanionCleanup();
+  };
+
   std::mutex mutex_;
+  WalCompanionCleanup wal_cleanup_;
   SqliteDatabase db_;
 };
 

@@ -6,9 +6,38 @@
 
 namespace graspd::client {
 
-SqliteDatabase::SqliteDatabase(const std::string& path, bool create) : path_(path) {
-  int flags = SQLITE_OPEN_READWRITE | (create ? SQLITE_OPEN_CREATE : 0);
-  int code = sqlite3_open_v2(path.c_str(), &db_, flags, nullptr);
+namespace {
+
+// "file:PATH?immutable=1", PATH with the characters a URI gives a meaning escaped.
+std::string ImmutableUri(const std::string& path) {
+  std::string uri = "file:";
+  for (char c : path) {
+    if (c == '%') {
+      uri += "%25";
+    } else if (c == '?') {
+      uri += "%3f";
+    } else if (c == '#') {
+      uri += "%23";
+    } else {
+      uri += c;
+    }
+  }
+  return uri + "?immutable=1";
+}
+
+}  // namespace
+
+SqliteDatabase::SqliteDatabase(const std::string& path, SqliteOpenMode mode) : path_(path) {
+  const bool read_only =
+      mode == SqliteOpenMode::kReadOnly || mode == SqliteOpenMode::kReadOnlyImmutable;
+  int flags = read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE;
+  if (mode == SqliteOpenMode::kCreate) flags |= SQLITE_OPEN_CREATE;
+  std::string name = path;
+  if (mode == SqliteOpenMode::kReadOnlyImmutable) {
+    flags |= SQLITE_OPEN_URI;
+    name = ImmutableUri(path);
+  }
+  int code = sqlite3_open_v2(name.c_str(), &db_, flags, nullptr);
   if (code != SQLITE_OK) {
     std::string message = db_ ? sqlite3_errmsg(db_) : sqlite3_errstr(code);
     sqlite3_close(db_);
@@ -38,6 +67,10 @@ void SqliteDatabase::Execute(std::string_view sql) {
 
 int64_t SqliteDatabase::changes() const {
   return sqlite3_changes(db_);
+}
+
+int SqliteDatabase::extended_error_code() const {
+  return sqlite3_extended_errcode(db_);
 }
 
 SqliteStatement::SqliteStatement(SqliteDatabase& db, std::string_view sql) : db_(db), sql_(sql) {

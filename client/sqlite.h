@@ -18,14 +18,25 @@ class SqliteError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+enum class SqliteOpenMode {
+  kReadOnly,  // never writes the file (works on read-only files)
+  // kReadOnly taking no locks and no -shm: for a read-only WAL database in a folder where the
+  // -shm cannot be created. Only safe while nothing writes the file (no -wal file exists).
+  kReadOnlyImmutable,
+  kReadWrite,  // the file must exist
+  kCreate,     // read-write, created if missing
+};
+
 class SqliteDatabase {
  public:
   // How long a statement waits for another connection's lock before it fails (ms); set on
   // every connection as it opens.
   static constexpr int kBusyTimeout_ms = 10000;
 
-  // @throws SqliteError if the file cannot be opened (or, with create false, does not exist).
-  SqliteDatabase(const std::string& path, bool create);
+  // @throws SqliteError if the file cannot be opened (or, unless kCreate, does not exist).
+  SqliteDatabase(const std::string& path, SqliteOpenMode mode);
+  SqliteDatabase(const std::string& path, bool create)
+      : SqliteDatabase(path, create ? SqliteOpenMode::kCreate : SqliteOpenMode::kReadWrite) {}
   ~SqliteDatabase();
   SqliteDatabase(const SqliteDatabase&) = delete;
   SqliteDatabase& operator=(const SqliteDatabase&) = delete;
@@ -33,6 +44,7 @@ class SqliteDatabase {
   // Runs one or more statements without results. @throws SqliteError.
   void Execute(std::string_view sql);
   int64_t changes() const;
+  int extended_error_code() const;
   sqlite3* handle() const { return db_; }
   const std::string& path() const { return path_; }
 

@@ -18,6 +18,20 @@ const std::set<std::string> kHiddenMetrics = {
     "score",  "reach_miss_m",      "slip_rotation_rad", "simulated_s",
     "wall_s", "contacts_at_close", "peak_penetration_m"};
 constexpr std::size_t kMaxMetricColumns = 5;
+constexpr std::string_view kTimeToStable = "time_to_stable_s";
+
+// time_to_stable_s < 0 is the wire's "never stable / not measured", not a duration: a mean
+// over it would be wrong, even negative.
+bool IsSentinel(const std::string& name, double value) {
+  return name == kTimeToStable && value < 0.0;
+}
+
+// A trial whose object was simulated (kinematic closures and unsimulated objects are not).
+bool WasSimulated(const ResultRow& result) {
+  const auto simulated = result.metrics.find("simulated_s");
+  return simulated != result.metrics.end() && simulated->is_number() &&
+         simulated->get<double>() > 0.0;
+}
 
 std::string Number(double value) {
   char text[32];
@@ -57,6 +71,10 @@ std::vector<SummaryRow> Summarize(const std::vector<StoredItem>& items,
     auto& group_sums = sums[{result.object, result.style}];
     for (const auto& [name, value] : result.metrics.items()) {
       if (!value.is_number()) continue;
+      if (IsSentinel(name, value.get<double>())) {
+        if (WasSimulated(result)) ++row.trials_never_stable;
+        continue;
+      }
       auto& [sum, count] = group_sums[name];
       sum += value.get<double>();
       ++count;
@@ -100,6 +118,13 @@ std::string FormatSummaryTable(const std::vector<SummaryRow>& rows) {
   std::vector<std::string> header = {"object", "style", "items", "trials", "held", "success"};
   for (const std::string& name : metric_columns)
     header.push_back("mean " + name);
+  // Beside the mean that leaves them out.
+  const bool stable_column = std::find(metric_columns.begin(), metric_columns.end(),
+                                       kTimeToStable) != metric_columns.end() ||
+                             std::any_of(rows.begin(), rows.end(), [](const SummaryRow& row) {
+                               return row.trials_never_stable > 0;
+                             });
+  if (stable_column) header.push_back("never stable");
   std::vector<std::vector<std::string>> cells;
   int items = 0, trials = 0, held = 0, failed = 0, empty = 0;
   for (const SummaryRow& row : rows) {
@@ -116,6 +141,7 @@ std::string FormatSummaryTable(const std::vector<SummaryRow>& rows) {
       auto found = row.mean_metrics.find(name);
       line.push_back(found == row.mean_metrics.end() ? "-" : Number(found->second));
     }
+    if (stable_column) line.push_back(std::to_string(row.trials_never_stable));
     cells.push_back(std::move(line));
     items += row.items;
     trials += row.trials;
@@ -164,6 +190,7 @@ nlohmann::json SummaryToJson(const std::vector<SummaryRow>& rows) {
                    {"items_without_candidates", row.items_empty},
                    {"trials", row.trials},
                    {"held", row.held},
+                   {"trials_never_stable", row.trials_never_stable},
                    {"success_rate", row.success_rate},
                    {"mean_metrics", row.mean_metrics}});
   }

@@ -1,8 +1,10 @@
 // graspd/client/summary.h: a campaign's results per object x style.
 //
 // Success rate = trials HELD / trials (one trial per candidate outcome); metric means are over
-// the trials that report the metric. Rows come in campaign order (objects, then styles, as
-// first met in the work list).
+// the trials that report the metric. time_to_stable_s is -1 when the object never came to rest
+// (or no trial ran to measure it): such trials are left out of its mean, and those that were
+// simulated are counted as never stable. Rows come in campaign order (objects, then styles, as
+// first met in the work list); a style is its entry's label (campaign_spec.h).
 #pragma once
 
 #include <map>
@@ -23,7 +25,8 @@ struct SummaryRow {
   int items_empty = 0;  // done, but the style found no candidate
   int trials = 0;
   int held = 0;
-  double success_rate = 0.0;  // held / trials; 0 without trials
+  int trials_never_stable = 0;  // simulated, but time_to_stable_s is -1
+  double success_rate = 0.0;    // held / trials; 0 without trials
   std::map<std::string, double> mean_metrics;
 };
 

@@ -4,7 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
-#include <set>
+#include <map>
 #include <sstream>
 
 #include "server/common/strings.h"
@@ -16,6 +16,60 @@ YAML::Mark MarkOf(const YAML::Node& node, const YAML::Mark& fallback) {
   if (!node.IsDefined()) return fallback;
   YAML::Mark mark = node.Mark();
   return mark.is_null() ? fallback : mark;
+}
+
+// The offset of the first byte that breaks UTF-8 (RFC 3629: no overlong forms, no surrogates,
+// nothing above U+10FFFF), or npos when `text` is valid.
+std::size_t FirstInvalidUtf8(std::string_view text) {
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const auto lead = static_cast<unsigned char>(text[i]);
+    int length = 0;
+    unsigned char low = 0x80, high = 0xBF;  // the allowed range of the second byte
+    if (lead < 0x80) {
+      length = 1;
+    } else if (lead >= 0xC2 && lead <= 0xDF) {
+      length = 2;
+    } else if (lead >= 0xE0 && lead <= 0xEF) {
+      length = 3;
+      if (lead == 0xE0) low = 0xA0;   // overlong below U+0800
+      if (lead == 0xED) high = 0x9F;  // U+D800..U+DFFF are surrogates
+    } else if (lead >= 0xF0 && lead <= 0xF4) {
+      length = 4;
+      if (lead == 0xF0) low = 0x90;   // overlong below U+10000
+      if (lead == 0xF4) high = 0x8F;  // above U+10FFFF
+    } else {
+      return i;
+    }
+    if (i + static_cast<std::size_t>(length) > text.size()) return i;
+    for (int k = 1; k < length; ++k) {
+      const auto next = static_cast<unsigned char>(text[i + static_cast<std::size_t>(k)]);
+      const bool in_range = k == 1 ? (next >= low && next <= high) : (next >= 0x80 && next <= 0xBF);
+      if (!in_range) return i;
+    }
+    i += static_cast<std::size_t>(length);
+  }
+  return std::string_view::npos;
+}
+
+std::string HexByte(unsigned char byte) {
+  constexpr char kDigits[] = "0123456789ABCDEF";
+  return {'0', 'x', kDigits[byte >> 4], kDigits[byte & 0xF]};
+}
+
+// What a node that is not the scalar a reader expected is, for its message.
+std::string KindOfValue(const YAML::Node& node) {
+  if (!node.IsDefined()) return "";
+  if (node.IsSequence()) return ", got a list";
+  if (node.IsMap()) return ", got a mapping";
+  return "";
+}
+
+// What a key that is not text is, for the message.
+std::string KindOfKey(const YAML::Node& node) {
+  if (node.IsSequence()) return "a list";
+  if (node.IsMap()) return "a mapping";
+  return "an empty key";
 }
 
 std::string Lower(std::string text) {
@@ -99,26 +153,42 @@ void YamlValue::RequireSequence() const {
   if (!is_sequence()) Fail("expected a list");
 }
 
-std::vector<std::string> YamlValue::Keys() const {
+std::vector<std::pair<std::string, YamlValue>> YamlValue::CheckedKeys() const {
   RequireMap();
-  std::vector<std::string> keys;
+  std::vector<std::pair<std::string, YamlValue>> keys;
+  // yaml-cpp keeps every entry of a repeated key but looks up only the first one, so a
+  // repeated key must be refused here or one of its values is silently lost.
+  std::map<std::string, YAML::Mark> first_seen;
   for (const auto& entry : *node_) {
+    const YAML::Mark mark = MarkOf(entry.first, mark_);
     if (!entry.first.IsScalar()) {
-      YamlValue(entry.first, path_, source_, MarkOf(entry.first, mark_)).Fail("keys must be text");
+      YamlValue(entry.first, path_, source_, mark)
+          .Fail(Cat("keys must be text, found ", KindOfKey(entry.first)));
     }
-    keys.push_back(entry.first.Scalar());
+    const std::string key = entry.first.Scalar();
+    YamlValue key_value(entry.first, path_.empty() ? key : Cat(path_, ".", key), source_, mark);
+    key_value.RequireUtf8(key);
+    auto [first, inserted] = first_seen.emplace(key, mark);
+    if (!inserted) {
+      key_value.Fail(first->second.is_null() || !source_->with_positions
+                         ? std::string("the key is given twice")
+                         : Cat("the key is given twice (first at line ", first->second.line + 1,
+                               ", column ", first->second.column + 1, ")"));
+    }
+    keys.emplace_back(key, std::move(key_value));
   }
   return keys;
 }
 
+std::vector<std::string> YamlValue::Keys() const {
+  std::vector<std::string> keys;
+  for (auto& [key, value] : CheckedKeys())
+    keys.push_back(key);
+  return keys;
+}
+
 void YamlValue::RequireKeys(std::initializer_list<std::string_view> allowed) const {
-  RequireMap();
-  std::set<std::string> seen;
-  for (const auto& entry : *node_) {
-    const std::string key = entry.first.Scalar();
-    YamlValue key_value(entry.first, path_.empty() ? key : Cat(path_, ".", key), source_,
-                        MarkOf(entry.first, mark_));
-    if (!seen.insert(key).second) key_value.Fail("the key is given twice");
+  for (const auto& [key, key_value] : CheckedKeys()) {
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
       std::string expected;
       for (std::string_view name : allowed)
@@ -128,8 +198,15 @@ void YamlValue::RequireKeys(std::initializer_list<std::string_view> allowed) con
   }
 }
 
+void YamlValue::RequireUtf8(std::string_view text) const {
+  const std::size_t bad = FirstInvalidUtf8(text);
+  if (bad == std::string_view::npos) return;
+  Fail(Cat("the text is not valid UTF-8 (byte ", HexByte(static_cast<unsigned char>(text[bad])),
+           " at offset ", bad, "); save the file as UTF-8"));
+}
+
 double YamlValue::AsDouble() const {
-  if (!is_scalar()) Fail("expected a number");
+  if (!is_scalar()) Fail("expected a number" + KindOfValue(*node_));
   const std::string& text = node_->Scalar();
   double value = 0.0;
   const char* end = text.data() + text.size();
@@ -140,7 +217,7 @@ double YamlValue::AsDouble() const {
 }
 
 int64_t YamlValue::AsInt() const {
-  if (!is_scalar()) Fail("expected an integer");
+  if (!is_scalar()) Fail("expected an integer" + KindOfValue(*node_));
   const std::string& text = node_->Scalar();
   int64_t value = 0;
   const char* begin = text.data();
@@ -160,7 +237,8 @@ bool YamlValue::AsBool() const {
 }
 
 std::string YamlValue::AsString() const {
-  if (!is_scalar()) Fail("expected text");
+  if (!is_scalar()) Fail("expected text" + KindOfValue(*node_));
+  RequireUtf8(node_->Scalar());
   return node_->Scalar();
 }
 

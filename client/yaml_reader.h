@@ -1,8 +1,10 @@
 // graspd/client/yaml_reader.h: typed, strict reading of YAML with errors that say where.
 //
 // Campaign files are written by people, so every error names the file, line and column and
-// the key path ("objects[2].sphere.radius_m") and says what was expected. Unknown and duplicate
-// keys are errors too: a misspelt key silently ignored would change a campaign's meaning.
+// the key path ("objects[2].sphere.radius_m") and says what was expected. Unknown and repeated
+// keys are errors too, in every mapping (RequireKeys and Keys both check): a misspelt key
+// silently ignored, or one of two values silently dropped, would change a campaign's meaning.
+// Text (AsString, keys) must be valid UTF-8, as YAML requires: names end up in JSON and SQLite.
 // YamlValue is a cheap value (a shared yaml-cpp node handle plus its path); children are
 // read-only. The handle is held by pointer because assigning one YAML::Node to another does
 // not rebind it but writes into the document (and throws for absent nodes).
@@ -16,6 +18,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace graspd::client {
@@ -58,17 +61,17 @@ class YamlValue {
   YamlValue At(std::size_t index) const;
   std::size_t size() const { return defined() ? node_->size() : 0; }
 
-  // Keys of a map in document order. @throws YamlError if this is not a map.
+  // Keys of a map in document order. @throws YamlError if this is not a map, or naming a key
+  //         given twice, a key that is not text (a list or a mapping) or not valid UTF-8.
   std::vector<std::string> Keys() const;
-  // @throws YamlError naming the first key not in `allowed` (listing the allowed ones) or a
-  //         key given twice.
+  // Keys() plus: @throws YamlError naming the first key not in `allowed` (listing them).
   void RequireKeys(std::initializer_list<std::string_view> allowed) const;
 
   // Scalars. Each @throws YamlError naming the path and the text found.
   double AsDouble() const;  // finite
   int64_t AsInt() const;
-  bool AsBool() const;  // true/false (any case), yes/no, on/off
-  std::string AsString() const;
+  bool AsBool() const;           // true/false (any case), yes/no, on/off
+  std::string AsString() const;  // valid UTF-8
   // A number or a list of numbers, as a list. @throws YamlError if empty.
   std::vector<double> AsDoubleList() const;
 
@@ -77,6 +80,9 @@ class YamlValue {
 
   // @throws YamlError "source:line:col: path: problem".
   [[noreturn]] void Fail(const std::string& problem) const;
+  // "source:line:col: path", the prefix of Fail's messages: for checks made after reading (a
+  // plugin option the server does not know) that must still point into the file.
+  std::string Where() const;
 
  private:
   struct Source {
@@ -85,7 +91,10 @@ class YamlValue {
   };
   YamlValue(YAML::Node node, std::string path, std::shared_ptr<const Source> source,
             YAML::Mark mark);
-  std::string Where() const;
+  // The keys of a map, each as a value positioned at the key. @throws YamlError as Keys().
+  std::vector<std::pair<std::string, YamlValue>> CheckedKeys() const;
+  // @throws YamlError naming this value's path if `text` is not valid UTF-8.
+  void RequireUtf8(std::string_view text) const;
 
   std::shared_ptr<const YAML::Node> node_;
   std::string path_;

@@ -4,10 +4,10 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 
 #include "client/commands.h"
 #include "client/exit_codes.h"
+#include "client/output_file.h"
 #include "client/report/headless_chromium.h"
 #include "client/report/report_html.h"
 #include "server/common/strings.h"
@@ -24,20 +24,14 @@ std::string Title(const nlohmann::json& data, std::string_view what) {
 
 // Written beside the target and renamed over it, so a reader never sees half a page.
 void WriteFileAtomically(const std::string& path, const std::string& text) {
-  const std::string partial = path + ".partial";
-  {
-    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
-    if (!out) throw UsageError(Cat("cannot write '", path, "'"));
+  WriteOutputFile(path, [&](std::ostream& out) {
     out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    if (!out) throw UsageError(Cat("cannot write '", path, "' (disk full?)"));
-  }
-  std::error_code error;
-  fs::rename(partial, path, error);
-  if (error) throw UsageError(Cat("cannot write '", path, "': ", error.message()));
+  });
 }
 
+// Read-only: a report never changes the database it reads (result_store.h).
 std::unique_ptr<ResultStore> OpenExisting(const std::string& db) {
-  return ResultStore::Open(db, /*create=*/false);
+  return ResultStore::OpenReadOnly(db);
 }
 
 // The viewer's start time for --at: the end of closing, the end, the start or seconds.

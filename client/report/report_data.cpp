@@ -158,6 +158,23 @@ json SettingsOrEmpty(const std::optional<CampaignRecord>& campaign) {
   return campaign && campaign->settings.is_object() ? campaign->settings : json::object();
 }
 
+// The campaign file a database names. graspctl stores it absolute; databases written before
+// that hold it as typed, relative to the folder the campaign ran in, which is most often the
+// database's own folder (the default --db), so that is tried when the cwd has no such file.
+std::string CampaignFileOf(const ResultStore& store,
+                           const std::optional<CampaignRecord>& campaign) {
+  if (!campaign || campaign->source_path.empty()) return "";
+  const std::filesystem::path stored(campaign->source_path);
+  std::error_code ignored;
+  if (stored.is_absolute() || std::filesystem::is_regular_file(stored, ignored)) {
+    return stored.string();
+  }
+  const std::filesystem::path beside_db =
+      std::filesystem::path(store.path()).parent_path() / stored;
+  return std::filesystem::is_regular_file(beside_db, ignored) ? beside_db.string()
+                                                              : stored.string();
+}
+
 }  // namespace
 
 std::string TrialId(const ResultRow& row) {
@@ -277,8 +294,7 @@ nlohmann::json BuildReportData(ResultStore& store, const ReportOptions& options)
       if (objects_in_scenes.count(StringField(object, "name"))) wanted_objects.push_back(object);
     }
   }
-  const ObjectMeshes meshes =
-      BuildObjectMeshes(wanted_objects, campaign ? campaign->source_path : std::string());
+  const ObjectMeshes meshes = BuildObjectMeshes(wanted_objects, CampaignFileOf(store, campaign));
   doc["meshes"] = meshes.meshes;
   doc["missing_meshes"] = meshes.missing;
   return doc;

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -238,11 +239,132 @@ TEST(CampaignSpec, RefusesBadFilesNamingKeyAndLine) {
       {"non-finite number",
        "campaign: t\nobjects: [{sphere: {radius_m: .inf}}]\n" + styles,
        {"expected a number, got '.inf'"}},
+      {"option given twice",
+       "campaign: t\n" + objects + "styles:\n  - {plugin: s, options: {a: 1, b: 2, a: 3}}\n",
+       {"campaign.yaml:4:", "styles[0].options.a", "given twice (first at line 4"}},
+      {"surface parameter given twice",
+       "campaign: t\nobjects:\n  - surface: {name: torus, parameters: {r: 0.05,\n      r: "
+       "0.07}}\n" +
+           styles,
+       {"campaign.yaml:4:7", "objects[0].surface.parameters.r", "given twice (first at line 3"}},
+      {"expression parameter given twice",
+       "campaign: t\nobjects: [{expression: {x: s, y: t, z: a, parameters: {a: 1, a: 2}}}]\n" +
+           styles,
+       {"objects[0].expression.parameters.a", "given twice"}},
+      {"typed option given twice",
+       "campaign: t\n" + objects + "styles: [{plugin: s, options: {a: {number: 1, number: 2}}}]\n",
+       {"styles[0].options.a.number", "given twice"}},
+      {"a list as a key",
+       "campaign: t\n" + objects + styles + "? [a, b]\n: 1\n",
+       {"campaign.yaml:4:3", "keys must be text, found a list"}},
+      {"a mapping for a protocol number",
+       "campaign: t\n" + objects + styles + "protocol: {lift: {hold_s: {number: 5}}}\n",
+       {"campaign.yaml:4:", "protocol.lift.hold_s", "expected a number, got a mapping"}},
+      {"an unknown key for a protocol number",
+       "campaign: t\n" + objects + styles + "protocol: {lift: {hold_s: {bogus: 5}}}\n",
+       {"protocol.lift.hold_s", "expected a number, got a mapping"}},
+      {"a mapping for a shake number",
+       "campaign: t\n" + objects + styles + "protocol: {shake: {amplitude_m: {a: 1}}}\n",
+       {"protocol.shake.amplitude_m", "expected a number, got a mapping"}},
+      {"a list for a threshold",
+       "campaign: t\n" + objects + styles + "protocol: {thresholds: {slip_distance_m: [1]}}\n",
+       {"protocol.thresholds.slip_distance_m", "expected a number, got a list"}},
+      {"an unknown shake key",
+       "campaign: t\n" + objects + styles + "protocol: {shake: {bogus: 5}}\n",
+       {"protocol.shake.bogus", "unknown key 'bogus'"}},
+      {"Latin-1 object name",
+       "campaign: t\nobjects: [{name: caf\xe9, sphere: {radius_m: 0.04}}]\n" + styles,
+       {"campaign.yaml:2:18", "objects[0].name", "not valid UTF-8 (byte 0xE9 at offset 3)"}},
+      {"Latin-1 campaign name",
+       "campaign: caf\xe9\n" + objects + styles,
+       {"campaign.yaml:1:11", "campaign: the text is not valid UTF-8"}},
+      {"Latin-1 option name",
+       "campaign: t\n" + objects + "styles: [{plugin: s, options: {caf\xe9: 1}}]\n",
+       {"styles[0].options.caf", "not valid UTF-8"}},
+      {"an overlong UTF-8 form",
+       "campaign: \"\xc0\xaf\"\n" + objects + styles,
+       {"campaign: the text is not valid UTF-8 (byte 0xC0 at offset 0)"}},
+      {"too many work items",
+       "campaign: t\n" + objects + styles +
+           "poses: {count: 100000}\nfriction: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1]\n",
+       {"campaign.yaml:1:1", "1 objects x 100000 poses x 1 styles x 10 friction values",
+        "= 1000000 work items; the limit is 100000"}},
+      {"one label for two styles",
+       "campaign: t\n" + objects +
+           "styles: [{plugin: a, label: x}, {plugin: b, max_candidates: 2, label: x}]\n",
+       {"styles[1]", "styles[0] has the same label 'x'"}},
+      {"an empty label",
+       "campaign: t\n" + objects + "styles: [{plugin: a, label: ''}]\n",
+       {"styles[0].label", "the label is empty"}},
   };
   for (const BadFile& bad : cases) {
     SCOPED_TRACE(bad.what);
     ExpectError(bad.text, bad.needles);
   }
+}
+
+// Valid UTF-8 names pass the check that refuses Latin-1 ones.
+TEST(CampaignSpec, ReadsUtf8Names) {
+  CampaignSpec spec = ParseText(
+      "campaign: caf\xc3\xa9\nobjects: [{name: \xe2\x88\x85-\xf0\x9f\x8d\xb5, sphere: {radius_m: "
+      "0.04}}]\nstyles: [s]\n");
+  EXPECT_EQ(spec.name, "caf\xc3\xa9");
+  EXPECT_EQ(spec.objects[0].name, "\xe2\x88\x85-\xf0\x9f\x8d\xb5");
+}
+
+// The largest campaign allowed expands; one item more is refused (the limit is the product).
+TEST(CampaignSpec, CapsTheWorkList) {
+  const std::string head = "campaign: t\nobjects: [{sphere: {radius_m: 0.04}}]\nstyles: [a, b]\n";
+  EXPECT_NO_THROW(ParseText(head + "poses: {count: 50000}\n"));
+  EXPECT_THROW(ParseText(head + "poses: {count: 50000}\nfriction: [0.5, 0.8]\n"), YamlError);
+}
+
+// Every style entry gets a distinct label: the plugin's name when it is listed once, the name
+// and settings when it is listed more than once, or the entry's own label: key. Labels are
+// presentation: they change no work item.
+TEST(CampaignSpec, LabelsEveryStyleEntryApart) {
+  CampaignSpec spec = ParseText(R"(campaign: t
+objects: [{sphere: {radius_m: 0.04}}]
+styles:
+  - graspd.style.parallel
+  - graspd.style.three_point
+  - {plugin: graspd.style.three_point, max_candidates: 3}
+  - {plugin: graspd.style.three_point, max_candidates: 3, options: {w: 0.5, t: x}}
+  - {plugin: graspd.style.base_plane, label: palm}
+)");
+  ASSERT_EQ(spec.styles.size(), 5u);
+  EXPECT_EQ(spec.styles[0].label, "graspd.style.parallel");
+  EXPECT_EQ(spec.styles[1].label, "graspd.style.three_point");
+  EXPECT_EQ(spec.styles[2].label, "graspd.style.three_point[max_candidates=3]");
+  EXPECT_EQ(spec.styles[3].label, "graspd.style.three_point[max_candidates=3,t='x',w=0.5]");
+  EXPECT_EQ(spec.styles[4].label, "palm");
+  EXPECT_EQ(spec.styles[4].selection.plugin(), "graspd.style.base_plane");
+  EXPECT_FALSE(spec.styles[4].canonical.contains("label"));
+}
+
+// Options are located in the file, so a check against the server can point at them.
+TEST(CampaignSpec, LocatesStylesAndOptions) {
+  CampaignSpec spec = ParseText(std::string(R"(campaign: t
+objects: [{sphere: {radius_m: 0.04}}]
+styles:
+  - {plugin: p, options: {width: 2}}
+)"));
+  EXPECT_EQ(spec.styles[0].location, "campaign.yaml:4:5: styles[0]");
+  EXPECT_EQ(spec.styles[0].option_locations.at("width"),
+            "campaign.yaml:4:34: styles[0].options.width");
+}
+
+// A campaign read through a relative path records its absolute path (for the report, which may
+// run in another folder) and keeps the path as given for messages.
+TEST(CampaignSpec, RecordsTheAbsolutePathOfTheFile) {
+  TempDir dir;
+  const std::string absolute = dir.Write("c.yaml", kMinimal);
+  const std::string relative =
+      std::filesystem::relative(absolute, std::filesystem::current_path()).string();
+  ASSERT_FALSE(std::filesystem::path(relative).is_absolute());
+  CampaignSpec spec = LoadCampaignFile(relative);
+  EXPECT_EQ(spec.source_path, relative);
+  EXPECT_EQ(spec.absolute_source_path, std::filesystem::path(absolute).lexically_normal().string());
 }
 
 // LoadCampaignFile names a missing file.

@@ -75,6 +75,24 @@ TEST(CliShorthand, StylesFromFlags) {
   EXPECT_EQ(style.selection.options().at("mode").text(), "paper");
 }
 
+// A key given twice in a flag is an error, as in a campaign file, not "the last one wins".
+TEST(CliShorthand, RefusesRepeatedKeys) {
+  for (const char* text : {"graspd.style.parallel:clearance_m=0.01,clearance_m=0.02",
+                           "graspd.style.parallel:max_candidates=1,max_candidates=2"}) {
+    SCOPED_TRACE(text);
+    try {
+      StyleFromFlag(text);
+      ADD_FAILURE() << "no error";
+    } catch (const CommandError& e) {
+      EXPECT_EQ(e.exit_code(), kExitUsage);
+      EXPECT_NE(std::string(e.what()).find("is given twice"), std::string::npos) << e.what();
+    }
+  }
+  ObjectFlags surface;
+  surface.surface = "torus:major_radius_m=0.05,major_radius_m=0.07";
+  EXPECT_THROW(ObjectFromFlags(surface, true), CommandError);
+}
+
 // --protocol, --thresholds and --time-step-s fill one TrialProtocol.
 TEST(CliShorthand, ProtocolFromFlags) {
   ProtocolEntry shake = ProtocolFromFlags("shake:amplitude_m=0.02", "slip_distance_m=0.004", 0.002);

@@ -380,5 +380,240 @@ TEST(Graspctl, ShardsSplitTheCampaign) {
     EXPECT_NE(dry.out.find(key), std::string::npos);
 }
 
+constexpr const char* kOneBox = R"(campaign: c
+objects: [{name: b, box: {size_m: [0.05, 0.07, 0.09]}}]
+styles: [graspd.style.three_point]
+)";
+
+// A campaign refused before it runs (a misspelt style, no graspd to start) leaves no database
+// behind: once the file is fixed, the same command runs, no --force needed.
+TEST(Graspctl, RefusedCampaignLeavesNoDatabase) {
+  TempDir dir;
+  std::string typo = kOneBox;
+  typo.replace(typo.find("three_point"), 11, "thre_point");
+  dir.Write("c.yaml", typo);
+  Result misspelt = Graspctl(dir, {"campaign", "c.yaml"});
+  EXPECT_EQ(misspelt.exit_code, 1);
+  EXPECT_NE(misspelt.err.find("c.yaml:3:10: styles[0]: style 'graspd.style.thre_point' is not a "
+                              "grasp-style plugin of the server; it has: graspd.style.base_plane"),
+            std::string::npos)
+      << misspelt.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.File("c.sqlite")));
+  dir.Write("c.yaml", kOneBox);
+  Result no_graspd = Graspctl(dir, {"campaign", "c.yaml", "--graspd", "/nonexistent/graspd"});
+  EXPECT_EQ(no_graspd.exit_code, 4) << no_graspd.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.File("c.sqlite")));
+  Result fixed = Graspctl(dir, {"campaign", "c.yaml", "-q"});
+  EXPECT_EQ(fixed.exit_code, 0) << fixed.err;
+  EXPECT_EQ(Count(dir.File("c.sqlite"), "SELECT COUNT(*) FROM work_items WHERE status='done'"), 1);
+}
+
+// An option the plugin does not have is refused up front (it would fail every item), naming
+// the key, where it is and the options the plugin has.
+TEST(Graspctl, RefusesUnknownPluginOptions) {
+  TempDir dir;
+  dir.Write("c.yaml", R"(campaign: c
+objects: [{name: b, box: {size_m: [0.05, 0.07, 0.09]}}]
+styles:
+  - {plugin: graspd.style.parallel, options: {clearance_m: 0.02, clearence_m: 0.01}}
+)");
+  Result refused = Graspctl(dir, {"campaign", "c.yaml"});
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_NE(refused.err.find("c.yaml:4:79: styles[0].options.clearence_m: graspd.style.parallel "
+                             "has no option 'clearence_m'; it has: clearance_m"),
+            std::string::npos)
+      << refused.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.File("c.sqlite")));
+  dir.Write("c.yaml", R"(campaign: c
+objects: [{name: b, box: {size_m: [0.05, 0.07, 0.09]}}]
+styles:
+  - {plugin: graspd.style.parallel, options: {clearance_m: 0.02}}
+)");
+  EXPECT_EQ(Graspctl(dir, {"campaign", "c.yaml", "-q"}).exit_code, 0);
+}
+
+// Ctrl-C on a re-run that only retries earlier failures ends as a stop (130, resumable), not
+// as a campaign with failures; the stale errors are listed as the earlier run's.
+TEST(Graspctl, InterruptedRetryOfFailuresExitsInterrupted) {
+  TempDir dir;
+  const std::string db = dir.File("quickstart.sqlite");
+  Result first = Graspctl(dir, {"campaign", kQuickstart, "-q", "--graspd-arg=--fake-invalid-object",
+                                "--graspd-arg=table1_plane"});
+  ASSERT_EQ(first.exit_code, 3) << first.err;
+  const int done_before = kQuickstartItems - 3;
+  pid_t client = Spawn(dir, {"campaign", kQuickstart, "--jobs", "1", "--progress", "none",
+                             "--graspd-arg=--fake-delay-ms", "--graspd-arg=300"});
+  ASSERT_TRUE(WaitForDone(db, done_before + 1, 30.0)) << ReadText(dir.File("stderr.txt"));
+  kill(client, SIGINT);
+  Result stopped = Finish(dir, client);
+  ASSERT_LT(Count(db, "SELECT COUNT(*) FROM work_items WHERE status = 'done'"), kQuickstartItems)
+      << "the re-run finished before the stop";
+  EXPECT_EQ(stopped.exit_code, 130) << stopped.err;
+  EXPECT_NE(stopped.err.find("run the same command again to resume"), std::string::npos)
+      << stopped.err;
+  EXPECT_NE(stopped.err.find("failed in an earlier run, not retried in this one: table1_plane"),
+            std::string::npos)
+      << stopped.err;
+  EXPECT_EQ(stopped.err.find("graspctl: failed: "), std::string::npos) << stopped.err;
+  Result resumed = Graspctl(dir, {"campaign", kQuickstart, "-q"});
+  EXPECT_EQ(resumed.exit_code, 0) << resumed.err;
+}
+
+// summary, export and report only read: another program's SQLite file or an empty file is
+// refused (exit 5) and left exactly as it was, and a results database too.
+TEST(Graspctl, ReadOnlyCommandsChangeNoFile) {
+  TempDir dir;
+  {
+    SqliteDatabase other(dir.File("other.sqlite"), true);
+    other.Execute("CREATE TABLE birds(name TEXT); INSERT INTO birds VALUES ('robin');");
+  }
+  dir.Write("empty.sqlite", "");
+  const std::string other_before = ReadText(dir.File("other.sqlite"));
+  for (const char* command : {"summary", "export", "report"}) {
+    SCOPED_TRACE(command);
+    Result other = Graspctl(dir, {command, "other.sqlite"});
+    EXPECT_EQ(other.exit_code, 5);
+    EXPECT_NE(other.err.find("'other.sqlite' is not a graspctl results database"),
+              std::string::npos)
+        << other.err;
+    Result empty = Graspctl(dir, {command, "empty.sqlite"});
+    EXPECT_EQ(empty.exit_code, 5);
+    EXPECT_NE(empty.err.find("'empty.sqlite' holds no graspd campaign"), std::string::npos)
+        << empty.err;
+  }
+  EXPECT_EQ(ReadText(dir.File("other.sqlite")), other_before);
+  EXPECT_EQ(ReadText(dir.File("empty.sqlite")), "");
+  Result into_other = Graspctl(dir, {"campaign", kQuickstart, "--db", "other.sqlite"});
+  EXPECT_EQ(into_other.exit_code, 5) << into_other.err;
+  EXPECT_EQ(ReadText(dir.File("other.sqlite")), other_before);
+
+  ASSERT_EQ(Graspctl(dir, {"campaign", kQuickstart, "-q", "--no-report"}).exit_code, 0);
+  const std::string results_before = ReadText(dir.File("quickstart.sqlite"));
+  for (const char* command : {"summary", "export", "report"}) {
+    EXPECT_EQ(Graspctl(dir, {command, "quickstart.sqlite"}).exit_code, 0) << command;
+  }
+  EXPECT_EQ(ReadText(dir.File("quickstart.sqlite")), results_before);
+  EXPECT_FALSE(std::filesystem::exists(dir.File("quickstart.sqlite-wal")));
+}
+
+// Output paths are checked before the campaign runs (not after it), and two exports cannot
+// share stdout.
+TEST(Graspctl, ChecksOutputsBeforeRunning) {
+  TempDir dir;
+  Result bad_csv = Graspctl(
+      dir, {"campaign", kQuickstart, "--csv", "/nonexistent/out.csv", "--report", "r.html"});
+  EXPECT_EQ(bad_csv.exit_code, 1);
+  EXPECT_NE(bad_csv.err.find("--csv '/nonexistent/out.csv': the folder '/nonexistent' does not "
+                             "exist"),
+            std::string::npos)
+      << bad_csv.err;
+  EXPECT_EQ(bad_csv.err.find("started a local graspd"), std::string::npos) << bad_csv.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.File("quickstart.sqlite")));
+  Result bad_report = Graspctl(dir, {"campaign", kQuickstart, "--report", "/nonexistent/r.html"});
+  EXPECT_EQ(bad_report.exit_code, 1);
+  EXPECT_NE(bad_report.err.find("--report '/nonexistent/r.html'"), std::string::npos)
+      << bad_report.err;
+  Result both = Graspctl(dir, {"campaign", kQuickstart, "--csv", "-", "--json", "-"});
+  EXPECT_EQ(both.exit_code, 1);
+  EXPECT_NE(both.err.find("both write to stdout"), std::string::npos) << both.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.File("quickstart.sqlite")));
+
+  ASSERT_EQ(Graspctl(dir, {"campaign", kQuickstart, "-q"}).exit_code, 0);
+  Result export_both = Graspctl(dir, {"export", "quickstart.sqlite", "--csv", "-", "--json", "-"});
+  EXPECT_EQ(export_both.exit_code, 1);
+  EXPECT_NE(export_both.err.find("both write to stdout"), std::string::npos) << export_both.err;
+  EXPECT_TRUE(export_both.out.empty());
+}
+
+// Two entries of one plugin with different settings stay apart in the CSV and the summary.
+TEST(Graspctl, StyleEntriesOfOnePluginStayApart) {
+  TempDir dir;
+  dir.Write("c.yaml", R"(campaign: c
+objects: [{name: b, box: {size_m: [0.05, 0.07, 0.09]}}]
+styles:
+  - {plugin: graspd.style.three_point, max_candidates: 1}
+  - {plugin: graspd.style.three_point, max_candidates: 3}
+  - {plugin: graspd.style.parallel, max_candidates: 2, label: side}
+)");
+  Result run = Graspctl(dir, {"campaign", "c.yaml", "--csv", "out.csv", "-q"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  std::multiset<std::string> styles;
+  for (const std::string& row : SortedRows(ReadText(dir.File("out.csv")))) {
+    std::vector<std::string> fields;
+    std::stringstream split(row);
+    for (std::string field; std::getline(split, field, ',');)
+      fields.push_back(field);
+    ASSERT_GT(fields.size(), 2u);
+    styles.insert(fields[2]);
+  }
+  EXPECT_EQ(styles.count("graspd.style.three_point[max_candidates=1]"), 1u);
+  EXPECT_EQ(styles.count("graspd.style.three_point[max_candidates=3]"), 3u);
+  EXPECT_EQ(styles.count("side"), 2u);
+  json summary = json::parse(Graspctl(dir, {"summary", "c.sqlite", "--json"}).out)["summary"];
+  ASSERT_EQ(summary.size(), 3u);
+  EXPECT_EQ(summary[0]["trials"], 1);
+  EXPECT_EQ(summary[1]["trials"], 3);
+}
+
+// An ASCII STL cube of `edge` metres: 12 triangles, outward normals.
+std::string CubeStl(double edge) {
+  const double h = edge / 2;
+  const double v[8][3] = {{-h, -h, -h}, {h, -h, -h}, {h, h, -h}, {-h, h, -h},
+                          {-h, -h, h},  {h, -h, h},  {h, h, h},  {-h, h, h}};
+  const int faces[12][3] = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {0, 1, 5}, {0, 5, 4},
+                            {1, 2, 6}, {1, 6, 5}, {2, 3, 7}, {2, 7, 6}, {3, 0, 4}, {3, 4, 7}};
+  std::ostringstream stl;
+  stl << "solid cube\n";
+  for (const auto& face : faces) {
+    stl << "facet normal 0 0 0\nouter loop\n";
+    for (int corner : face)
+      stl << "vertex " << v[corner][0] << ' ' << v[corner][1] << ' ' << v[corner][2] << '\n';
+    stl << "endloop\nendfacet\n";
+  }
+  stl << "endsolid cube\n";
+  return stl.str();
+}
+
+// The report finds a campaign's mesh from any folder: the database names the campaign file
+// by its absolute path, and mesh paths are relative to that file.
+TEST(Graspctl, ReportFromAnotherFolderDrawsMeshes) {
+  TempDir dir;
+  std::filesystem::create_directories(dir.path() / "campaigns" / "meshes");
+  dir.Write("campaigns/meshes/cube.stl", CubeStl(0.06));
+  dir.Write("campaigns/c.yaml", R"(campaign: c
+objects: [{name: cube, mesh: {file: meshes/cube.stl}, mass_kg: 0.2}]
+styles: [{plugin: graspd.style.parallel, max_candidates: 1}]
+trajectory: {rate_hz: 30}
+)");
+  ASSERT_EQ(Graspctl(dir, {"campaign", "campaigns/c.yaml", "--db", "r.sqlite", "-q", "--no-report"})
+                .exit_code,
+            0);
+  TempDir elsewhere;
+  Result report = Graspctl(elsewhere, {"report", dir.File("r.sqlite"), "-o", "r.html"});
+  ASSERT_EQ(report.exit_code, 0) << report.err;
+  const std::string html = ReadText(elsewhere.File("r.html"));
+  EXPECT_NE(html.find("\"meshes\":{\"cube\":"), std::string::npos);
+  EXPECT_NE(html.find("\"missing_meshes\":{}"), std::string::npos);
+  EXPECT_EQ(html.find("is not beside the campaign file"), std::string::npos);
+}
+
+// merge checks its inputs before it creates the output: nothing is left behind on a refusal.
+TEST(Graspctl, MergeLeavesNoOutputWhenAnInputIsMissing) {
+  TempDir dir;
+  Result merged = Graspctl(dir, {"merge", "m.sqlite", "nothere.sqlite"});
+  EXPECT_EQ(merged.exit_code, 5);
+  EXPECT_NE(merged.err.find("no results database at 'nothere.sqlite'"), std::string::npos)
+      << merged.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.File("m.sqlite")));
+}
+
+// A misspelt subcommand is named as one.
+TEST(Graspctl, NamesAnUnknownSubcommand) {
+  TempDir dir;
+  Result result = Graspctl(dir, {"bogus"});
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_NE(result.err.find("unknown subcommand 'bogus'"), std::string::npos) << result.err;
+}
+
 }  // namespace
 }  // namespace graspd::client

@@ -3,9 +3,13 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <sstream>
 
+#include "client/exit_codes.h"
+#include "client/output_file.h"
 #include "client/summary.h"
+#include "tests/client/test_support.h"
 
 namespace graspd::client {
 namespace {
@@ -98,6 +102,62 @@ TEST(ResultExport, SummarisesPerObjectAndStyle) {
   EXPECT_NE(table.find("total: 3 items (1 failed, 1 without candidates), 3 trials, 2 held"),
             std::string::npos)
       << table;
+}
+
+// time_to_stable_s -1 means "never came to rest", not a duration: it stays out of the mean,
+// and simulated trials with it are counted as never stable (kinematic ones measure nothing).
+TEST(ResultExport, NeverStableIsCountedNotAveraged) {
+  std::vector<StoredItem> items = {Item("ball", "a", "done", 3), Item("ball", "k", "done", 1)};
+  std::vector<ResultRow> rows = {
+      Row("ball", "a", 0, "HELD", {{"time_to_stable_s", 0.5}, {"simulated_s", 2.0}}),
+      Row("ball", "a", 1, "HELD", {{"time_to_stable_s", 0.7}, {"simulated_s", 2.0}}),
+      Row("ball", "a", 2, "DROPPED", {{"time_to_stable_s", -1.0}, {"simulated_s", 2.0}}),
+      Row("ball", "k", 0, "KINEMATIC_CLOSED", {{"time_to_stable_s", -1.0}, {"simulated_s", 0.0}})};
+  std::vector<SummaryRow> summary = Summarize(items, rows);
+  ASSERT_EQ(summary.size(), 2u);
+  EXPECT_DOUBLE_EQ(summary[0].mean_metrics["time_to_stable_s"], 0.6);
+  EXPECT_EQ(summary[0].trials_never_stable, 1);
+  EXPECT_FALSE(summary[1].mean_metrics.count("time_to_stable_s"));
+  EXPECT_EQ(summary[1].trials_never_stable, 0);
+  const std::string table = FormatSummaryTable(summary);
+  EXPECT_NE(table.find("never stable"), std::string::npos) << table;
+  EXPECT_EQ(SummaryToJson(summary)[0]["trials_never_stable"], 1);
+}
+
+// A file to be written later is checked now (its folder must take a new file), and a check
+// leaves nothing behind.
+TEST(ResultExport, ChecksOutputPathsAheadAndLeavesNothing) {
+  testing::TempDir dir;
+  EXPECT_EQ(WhyNotWritable(""), "");
+  EXPECT_EQ(WhyNotWritable("-"), "");
+  EXPECT_EQ(WhyNotWritable(dir.File("new.csv")), "");
+  EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
+  EXPECT_NE(WhyNotWritable(dir.File("missing/new.csv")).find("does not exist"), std::string::npos);
+  EXPECT_NE(WhyNotWritable(dir.path().string()).find("is a folder"), std::string::npos);
+  try {
+    CheckOutputWritable(dir.File("missing/new.csv"), "--csv");
+    ADD_FAILURE() << "no error";
+  } catch (const CommandError& e) {
+    EXPECT_EQ(e.exit_code(), kExitUsage);
+    EXPECT_NE(std::string(e.what()).find("--csv '"), std::string::npos) << e.what();
+  }
+}
+
+// An output is whole or absent: the old file survives a write that fails part-way, and no
+// partial file is left.
+TEST(ResultExport, WritesOutputsWholeOrNotAtAll) {
+  testing::TempDir dir;
+  const std::string path = dir.Write("out.csv", "old\n");
+  EXPECT_THROW(WriteOutputFile(path,
+                               [](std::ostream& out) {
+                                 out << "half";
+                                 throw UsageError("disk full");
+                               }),
+               CommandError);
+  EXPECT_EQ(testing::ReadText(path), "old\n");
+  WriteOutputFile(path, [](std::ostream& out) { out << "new\n"; });
+  EXPECT_EQ(testing::ReadText(path), "new\n");
+  EXPECT_FALSE(std::filesystem::exists(path + ".partial"));
 }
 
 // The JSON export carries the campaign, summary, items and results; trajectories on request.

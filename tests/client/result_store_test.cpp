@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
 #include <thread>
 
 #include "client/exit_codes.h"
@@ -87,8 +88,9 @@ TEST(ResultStore, OpensWhileAnotherConnectionReads) {
   TempDir dir;
   const std::string path = dir.File("r.sqlite");
   SqliteDatabase reader(path, /*create=*/true);
-  reader.Execute("CREATE TABLE watched(x); INSERT INTO watched VALUES (1), (2);");
-  auto reading = std::make_unique<SqliteStatement>(reader, "SELECT x FROM watched");
+  // A read of the schema only: a table of its own would make the file another program's
+  // database, which Open refuses.
+  auto reading = std::make_unique<SqliteStatement>(reader, "SELECT COUNT(*) FROM sqlite_master");
   ASSERT_TRUE(reading->Step());
   std::thread release([&reading] {
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
@@ -96,13 +98,16 @@ TEST(ResultStore, OpensWhileAnotherConnectionReads) {
   });
   std::unique_ptr<ResultStore> store;
   std::string error;
+  const auto start = std::chrono::steady_clock::now();
   try {
     store = ResultStore::Open(path);
   } catch (const std::exception& e) {
     error = e.what();
   }
+  const auto waited = std::chrono::steady_clock::now() - start;
   release.join();
   EXPECT_TRUE(store != nullptr) << error;
+  EXPECT_GE(waited, std::chrono::milliseconds(250)) << "the reader's lock did not hold it up";
 }
 
 // Recording an item twice counts it once: the second write is refused and changes nothing.
@@ -314,10 +319,150 @@ TEST(ResultStore, SuccessMeansHeldOrAForceClosedKinematicGrasp) {
   EXPECT_FALSE(IsSuccessfulGrasp(row));
 }
 
+// Another program's SQLite file (tables of its own) is refused by every kind of open and left
+// byte for byte as it was: no graspd tables, no switch to WAL.
+TEST(ResultStore, LeavesAnotherProgramsDatabaseAlone) {
+  TempDir dir;
+  const std::string path = dir.File("birds.sqlite");
+  {
+    SqliteDatabase other(path, /*create=*/true);
+    other.Execute("CREATE TABLE birds(name TEXT); INSERT INTO birds VALUES ('robin');");
+  }
+  const std::string before = testing::ReadText(path);
+  for (bool read_only : {true, false}) {
+    SCOPED_TRACE(read_only ? "read-only" : "read-write");
+    try {
+      if (read_only) {
+        ResultStore::OpenReadOnly(path);
+      } else {
+        ResultStore::Open(path);
+      }
+      ADD_FAILURE() << "no error";
+    } catch (const CommandError& e) {
+      EXPECT_EQ(e.exit_code(), kExitDatabase);
+      EXPECT_NE(std::string(e.what()).find("is not a graspctl results database (it holds tables "
+                                           "birds)"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_EQ(testing::ReadText(path), before);
+  EXPECT_FALSE(std::filesystem::exists(path + "-wal"));
+}
+
+// Reading an empty (0-byte) file or a text file finds no campaign and writes nothing.
+TEST(ResultStore, ReadOnlyOpenOfEmptyOrTextFiles) {
+  TempDir dir;
+  const std::string empty = dir.Write("empty.sqlite", "");
+  const std::string text = dir.Write("text.sqlite", "hello world\n");
+  struct Case {
+    std::string path;
+    std::string message;
+  };
+  for (const Case& c : {Case{empty, "holds no graspd campaign (it is empty)"},
+                        Case{text, "is not a usable results database (file is not a database)"}}) {
+    SCOPED_TRACE(c.path);
+    try {
+      ResultStore::OpenReadOnly(c.path);
+      ADD_FAILURE() << "no error";
+    } catch (const CommandError& e) {
+      EXPECT_EQ(e.exit_code(), kExitDatabase);
+      EXPECT_NE(std::string(e.what()).find(c.message), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(std::filesystem::file_size(empty), 0u);
+  EXPECT_EQ(testing::ReadText(text), "hello world\n");
+  // campaign's look before it binds a database: an empty file is simply nothing yet.
+  EXPECT_EQ(ResultStore::OpenReadOnly(empty, /*require_campaign=*/false), nullptr);
+  EXPECT_EQ(ResultStore::OpenReadOnly(dir.File("missing.sqlite"), false), nullptr);
+}
+
+// A results database read read-only is unchanged afterwards, its WAL companions included.
+TEST(ResultStore, ReadOnlyOpenChangesNothing) {
+  TempDir dir;
+  const std::string path = dir.File("r.sqlite");
+  auto plan = PlanOf("c", "[0.5]");
+  {
+    auto store = ResultStore::Open(path);
+    store->AdoptCampaign(*plan, false);
+    store->RegisterItems(*plan, All(*plan));
+    store->RecordDone(plan->items[0].key, ResultFor(*plan, plan->items[0]));
+  }
+  ASSERT_FALSE(std::filesystem::exists(path + "-wal"));
+  const std::string before = testing::ReadText(path);
+  {
+    auto store = ResultStore::OpenReadOnly(path);
+    EXPECT_EQ(store->LoadCampaign()->name, "c");
+    EXPECT_EQ(store->LoadResults(false).size(), 2u);
+    EXPECT_TRUE(store->HoldsCampaignOf(*plan, false));
+    EXPECT_THROW(store->RecordFailure(plan->items[1].key, 1, "x"), CommandError);  // read-only
+  }
+  EXPECT_EQ(testing::ReadText(path), before);
+  EXPECT_FALSE(std::filesystem::exists(path + "-wal"));
+  EXPECT_FALSE(std::filesystem::exists(path + "-shm"));
+  // A database with the schema but no campaign (an interrupted merge) holds nothing to read.
+  ResultStore::Open(dir.File("bare.sqlite"));
+  EXPECT_THROW(ResultStore::OpenReadOnly(dir.File("bare.sqlite")), CommandError);
+}
+
+// The check campaign makes before it touches a database: refuses another campaign without
+// --force, writes nothing either way.
+TEST(ResultStore, HoldsCampaignOfRefusesAnotherWithoutForce) {
+  TempDir dir;
+  auto store = ResultStore::Open(dir.File("r.sqlite"));
+  auto first = PlanOf("one", "[0.5]");
+  auto second = PlanOf("two", "[0.5]");
+  EXPECT_FALSE(store->HoldsCampaignOf(*first, false));
+  store->AdoptCampaign(*first, false);
+  EXPECT_TRUE(store->HoldsCampaignOf(*first, false));
+  EXPECT_FALSE(store->HoldsCampaignOf(*second, true));
+  try {
+    store->HoldsCampaignOf(*second, false);
+    ADD_FAILURE() << "no error";
+  } catch (const CommandError& e) {
+    EXPECT_EQ(e.exit_code(), kExitDatabase);
+    EXPECT_NE(std::string(e.what()).find("holds campaign 'one'"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(store->LoadCampaign()->name, "one");
+}
+
+// A style's label is presentation: relabelling the entry (same work, same keys) relabels the
+// item and its stored results.
+TEST(ResultStore, ResultsTakeTheItemsCurrentLabel) {
+  TempDir dir;
+  auto plan = PlanOf("c", "[0.5]");
+  auto store = ResultStore::Open(dir.File("r.sqlite"));
+  store->AdoptCampaign(*plan, false);
+  store->RegisterItems(*plan, All(*plan));
+  store->RecordDone(plan->items[0].key, ResultFor(*plan, plan->items[0]));
+  auto relabelled = std::make_shared<CampaignSpec>(*plan->spec);
+  relabelled->styles[plan->items[0].style_index].label = "renamed";
+  CampaignPlan renamed = ExpandCampaign(relabelled);
+  ASSERT_EQ(renamed.hash, plan->hash);
+  store->RegisterItems(renamed, All(renamed));
+  EXPECT_EQ(store->LoadResults(false)[0].style, "renamed");
+  EXPECT_EQ(store->LoadItems()[0].style, "renamed");
+}
+
+// A campaign read from a file stores the file's absolute path, so a report run from another
+// folder finds it (and its meshes).
+TEST(ResultStore, StoresTheCampaignFilesAbsolutePath) {
+  TempDir dir;
+  const std::string file =
+      dir.Write("c.yaml", "campaign: c\nobjects: [{sphere: {radius_m: 0.04}}]\nstyles: [s]\n");
+  auto spec = std::make_shared<CampaignSpec>(
+      LoadCampaignFile(std::filesystem::relative(file, std::filesystem::current_path()).string()));
+  CampaignPlan plan = ExpandCampaign(spec);
+  auto store = ResultStore::Open(dir.File("r.sqlite"));
+  store->AdoptCampaign(plan, false);
+  EXPECT_EQ(store->LoadCampaign()->source_path,
+            std::filesystem::path(file).lexically_normal().string());
+}
+
 TEST(ResultStore, OpenExistingRequiresTheFile) {
   TempDir dir;
   try {
-    ResultStore::Open(dir.File("missing.sqlite"), false);
+    ResultStore::OpenReadOnly(dir.File("missing.sqlite"));
     ADD_FAILURE() << "no error";
   } catch (const CommandError& e) {
     EXPECT_EQ(e.exit_code(), kExitDatabase);
