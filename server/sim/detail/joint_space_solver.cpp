@@ -254,10 +254,9 @@ btScalar JointSpaceSolver::solveSingleIteration(int iteration, btCollisionObject
     return btScalar(
         rows_->normal[static_cast<std::size_t>(row.c->m_frictionIndex)].c->m_appliedImpulse);
   };
-  const bool cone = (info.m_solverMode & SOLVER_USE_2_FRICTION_DIRECTIONS) != 0 &&
-                    (info.m_solverMode & SOLVER_DISABLE_IMPLICIT_CONE_FRICTION) == 0;
-  if (cone) {
-    for (const Row& row : rows_->spinning) {
+  // Rows one by one, each within its friction limit, skipped while its contact does not push.
+  const auto sweep_singly = [&](const std::vector<Row>& rows) {
+    for (const Row& row : rows) {
       const btScalar impulse = normal_impulse(row);
       if (impulse > 0.0) {
         row.SetFrictionLimits(impulse);
@@ -265,6 +264,11 @@ btScalar JointSpaceSolver::solveSingleIteration(int iteration, btCollisionObject
         row.MarkVelocitiesChanged();
       }
     }
+  };
+  const bool cone = (info.m_solverMode & SOLVER_USE_2_FRICTION_DIRECTIONS) != 0 &&
+                    (info.m_solverMode & SOLVER_DISABLE_IMPLICIT_CONE_FRICTION) == 0;
+  if (cone) {
+    sweep_singly(rows_->spinning);
     // Rolling friction rows, then the lateral ones, come in pairs solved on their cone.
     for (const std::vector<Row>* pairs : {&rows_->rolling, &rows_->lateral}) {
       const bool rolling = pairs == &rows_->rolling;
@@ -284,14 +288,7 @@ btScalar JointSpaceSolver::solveSingleIteration(int iteration, btCollisionObject
       }
     }
   } else {
-    for (const Row& row : rows_->lateral) {
-      const btScalar impulse = normal_impulse(row);
-      if (impulse > 0.0) {
-        row.SetFrictionLimits(impulse);
-        track(row.Resolve());
-        row.MarkVelocitiesChanged();
-      }
-    }
+    sweep_singly(rows_->lateral);
   }
   return residual;
 }
