@@ -26,8 +26,6 @@
 namespace graspd::sim::detail {
 namespace {
 
-constexpr int kMaxFastDofs = 6;
-
 bool HasPerContactSettings(const btManifoldPoint& cp) {
   return (cp.m_contactPointFlags &
           (BT_CONTACT_FLAG_HAS_CONTACT_CFM | BT_CONTACT_FLAG_HAS_CONTACT_ERP |
@@ -112,8 +110,8 @@ bool JointSpaceSolver::FastPathApplies(const btPersistentManifold& manifold,
   const auto* fb = btMultiBodyLinkCollider::upcast(manifold.getBody1());
   if ((fa == nullptr) == (fb == nullptr)) return false;  // one multibody side, exactly
   const btMultiBody& body = *(fa != nullptr ? fa : fb)->m_multiBody;
-  if (!body.isBaseStaticOrKinematic() || body.getNumDofs() > kMaxFastDofs) return false;
-  if (body.getNumLinks() > kMaxFastDofs) return false;
+  // Revolute links only (one dof each, the kind FindColumns covers), at most kMaxFastDofs.
+  if (!body.isBaseStaticOrKinematic() || body.getNumLinks() > kMaxFastDofs) return false;
   for (int i = 0; i < body.getNumLinks(); ++i) {
     if (body.getLink(i).m_jointType != btMultibodyLink::eRevolute) return false;
   }
@@ -212,8 +210,7 @@ btScalar JointSpaceSolver::SetUpSide(btMultiBodySolverConstraint& row, const Con
       // velocities for the relative velocity.
       const btSolverBody& sb = m_tmpSolverBodyPool[side.solver_body_id];
       denominator = (side.rigid->getInvInertiaTensorWorld() * lever).dot(lever);
-      relative_velocity += btVector3(0, 0, 0).dot(sb.m_linearVelocity + sb.m_externalForceImpulse) +
-                           lever.dot(sb.m_angularVelocity);
+      relative_velocity += lever.dot(sb.m_angularVelocity);  // the row has no linear part
     } else if (side.rigid != nullptr) {
       const btRigidBody& rb = *side.rigid;
       denominator = rb.getInvMass() + along.dot(angular_component.cross(r));
@@ -309,7 +306,7 @@ void JointSpaceSolver::SetUpTorsionRow(btMultiBodySolverConstraint& row, const C
   row.m_friction = torsional_friction;
   row.m_appliedImpulse = 0.0;
   row.m_appliedPushImpulse = 0.0;
-  row.m_rhs = (0 - relative_velocity) * row.m_jacDiagABInv;
+  row.m_rhs = -relative_velocity * row.m_jacDiagABInv;
   row.m_rhsPenetration = 0.0;
   row.m_lowerLimit = -row.m_friction;
   row.m_upperLimit = row.m_friction;

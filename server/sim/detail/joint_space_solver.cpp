@@ -71,10 +71,26 @@ void ApplyImpulse(const Side& s, const btVector3& normal, const btVector3& angul
   }
 }
 
+// Bullet's projection of a row's accumulated impulse onto [lower, upper]: the impulse becomes the
+// clamped sum, and what is left of the change delta is returned.
+btScalar ClampImpulse(btMultiBodySolverConstraint& c, btScalar sum, btScalar delta, btScalar lower,
+                      btScalar upper) {
+  if (sum < lower) {
+    delta = lower - c.m_appliedImpulse;
+    c.m_appliedImpulse = lower;
+  } else if (sum > upper) {
+    delta = upper - c.m_appliedImpulse;
+    c.m_appliedImpulse = upper;
+  } else {
+    c.m_appliedImpulse = sum;
+  }
+  return delta;
+}
+
 }  // namespace
 
 struct JointSpaceSolver::Row {
-  const btMultiBodySolverConstraint* c = nullptr;
+  btMultiBodySolverConstraint* c = nullptr;
   Side a, b;
 
   // The unclamped impulse change (Bullet: rhs - cfm * impulse - J dv / (J M^-1 J^T)).
@@ -96,24 +112,15 @@ struct JointSpaceSolver::Row {
   }
   // Bullet's friction limits: the row's coefficient times the contact's normal impulse.
   void SetFrictionLimits(btScalar normal_impulse) const {
-    auto& row = const_cast<btMultiBodySolverConstraint&>(*c);
-    row.m_lowerLimit = -(c->m_friction * normal_impulse);
-    row.m_upperLimit = c->m_friction * normal_impulse;
+    c->m_lowerLimit = -(c->m_friction * normal_impulse);
+    c->m_upperLimit = c->m_friction * normal_impulse;
   }
 
   // Bullet's resolveSingleConstraintRowGeneric; returns the velocity change it made.
   btScalar Resolve() const {
-    btScalar delta = UnclampedDelta();
-    const btScalar sum = btScalar(c->m_appliedImpulse) + delta;
-    if (sum < c->m_lowerLimit) {
-      delta = c->m_lowerLimit - c->m_appliedImpulse;
-      c->m_appliedImpulse = c->m_lowerLimit;
-    } else if (sum > c->m_upperLimit) {
-      delta = c->m_upperLimit - c->m_appliedImpulse;
-      c->m_appliedImpulse = c->m_upperLimit;
-    } else {
-      c->m_appliedImpulse = sum;
-    }
+    const btScalar unclamped = UnclampedDelta();
+    const btScalar delta = ClampImpulse(*c, btScalar(c->m_appliedImpulse) + unclamped, unclamped,
+                                        c->m_lowerLimit, c->m_upperLimit);
     Apply(delta);
     return delta / c->m_jacDiagABInv;
   }
@@ -132,8 +139,8 @@ btScalar ResolveCone(const Row& r1, const Row& r2, bool bullets_trigonometry) {
   const btScalar sum2 = btScalar(r2.c->m_appliedImpulse) + delta2;
   btScalar delta1 = r1.UnclampedDelta();
   const btScalar sum1 = btScalar(r1.c->m_appliedImpulse) + delta1;
-  const btMultiBodySolverConstraint& c1 = *r1.c;
-  const btMultiBodySolverConstraint& c2 = *r2.c;
+  btMultiBodySolverConstraint& c1 = *r1.c;
+  btMultiBodySolverConstraint& c2 = *r2.c;
   // Outside the cone (the limits are -mu times the normal impulse): Bullet's clipping, each
   // component to its share of the circle, by the angle of the pair.
   if (sum1 * sum1 + sum2 * sum2 >= c1.m_lowerLimit * c2.m_lowerLimit) {
@@ -148,20 +155,8 @@ btScalar ResolveCone(const Row& r1, const Row& r2, bool bullets_trigonometry) {
     }
     const btScalar clip1 = std::fabs(c1.m_lowerLimit * sine);
     const btScalar clip2 = std::fabs(c2.m_lowerLimit * cosine);
-    const auto clip = [](const btMultiBodySolverConstraint& c, btScalar sum, btScalar limit,
-                         btScalar& delta) {
-      if (sum < -limit) {
-        delta = -limit - c.m_appliedImpulse;
-        c.m_appliedImpulse = -limit;
-      } else if (sum > limit) {
-        delta = limit - c.m_appliedImpulse;
-        c.m_appliedImpulse = limit;
-      } else {
-        c.m_appliedImpulse = sum;
-      }
-    };
-    clip(c1, sum1, clip1, delta1);
-    clip(c2, sum2, clip2, delta2);
+    delta1 = ClampImpulse(c1, sum1, delta1, -clip1, clip1);
+    delta2 = ClampImpulse(c2, sum2, delta2, -clip2, clip2);
   } else {
     c1.m_appliedImpulse = sum1;
     c2.m_appliedImpulse = sum2;
@@ -180,7 +175,7 @@ struct JointSpaceSolver::Rows {
 JointSpaceSolver::JointSpaceSolver(Code code) : code_(code), rows_(std::make_unique<Rows>()) {}
 JointSpaceSolver::~JointSpaceSolver() = default;
 
-JointSpaceSolver::Row JointSpaceSolver::MakeRow(const btMultiBodySolverConstraint& c) {
+JointSpaceSolver::Row JointSpaceSolver::MakeRow(btMultiBodySolverConstraint& c) {
   Row row;
   row.c = &c;
   if (c.m_multiBodyA != nullptr) {
@@ -203,7 +198,7 @@ btScalar JointSpaceSolver::solveGroupCacheFriendlySetup(
   const btScalar result = btMultiBodyConstraintSolver::solveGroupCacheFriendlySetup(
       bodies, num_bodies, manifolds, num_manifolds, constraints, num_constraints, info, debug);
   // Bullet's row arrays and pools stay put from here to the end of the step's sweeps.
-  const auto collect = [this](const btMultiBodyConstraintArray& from, std::vector<Row>& to) {
+  const auto collect = [this](btMultiBodyConstraintArray& from, std::vector<Row>& to) {
     to.clear();
     for (int j = 0; j < from.size(); ++j)
       to.push_back(MakeRow(from[j]));

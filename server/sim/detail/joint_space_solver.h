@@ -14,7 +14,7 @@
 // itself holds at zero: btMultiBody::calcAccelerationDeltasMultiDof returns exactly 0 for the
 // base of a fixed, static or kinematic base, so those entries of every row's response stay 0 and
 // so do the accumulated changes. Skipping them adds and multiplies exact zeros less, so the
-// result is bit-identical to Bullet's (tests/sim/joint_space_solver_test.cpp runs the same
+// result is bit-identical to Bullet's (tests/sim/trial_robustness_test.cpp runs the same
 // trials through both and compares every sample). Measured with bench/sim/sim_bench, builds
 // alternated twice in one session, cylinder lift at 240 Hz: Bullet 36.1-36.2 trials/s (44.3 us
 // per step); these sweeps 40.0-41.8 (38.5-40.2 us); and these rows 44.2-45.6 (35.4-36.4 us);
@@ -71,13 +71,14 @@ class JointSpaceSolver : public btMultiBodyConstraintSolver {
  private:
   struct Row;   // a Bullet row and where its two sides' entries are
   struct Rows;  // the step's rows, by kind, in Bullet's order
-  Row MakeRow(const btMultiBodySolverConstraint& c);
+  Row MakeRow(btMultiBodySolverConstraint& c);
 
   // Contact rows (joint_space_contacts.cpp).
   struct ContactSide;
+  static constexpr int kMaxFastDofs = 6;  // the most joints a multibody on the fast path has
   struct BodyResponse {
     const btMultiBody* body = nullptr;
-    std::array<btScalar, 36> h_inv{};  // row-major n x n, n = the body's dofs
+    std::array<btScalar, kMaxFastDofs * kMaxFastDofs> h_inv{};  // row-major n x n, n its dofs
   };
   bool FastPathApplies(const btPersistentManifold& manifold, const btContactSolverInfo& info) const;
   void ConvertHandContact(btPersistentManifold& manifold, const btContactSolverInfo& info);
