@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <optional>
+#include <set>
 
 #include "client/campaign_plan.h"
 #include "client/campaign_runner.h"
@@ -98,10 +100,8 @@ int PrintWorkList(const CampaignPlan& plan, Shard shard,
 void CheckCampaignOutputs(const CampaignFlags& flags, const std::string& db_path,
                           const std::string& report_path) {
   std::error_code ignored;
-  if (!std::filesystem::exists(db_path, ignored)) {
-    const std::string why = WhyNotWritable(db_path);
-    if (!why.empty()) throw DatabaseError(Cat("--db '", db_path, "': ", why));
-  }
+  if (!std::filesystem::exists(db_path, ignored))
+    CheckOutputWritable(db_path, "--db", kExitDatabase);
   CheckOutputWritable(flags.csv, "--csv");
   CheckOutputWritable(flags.json, "--json");
   CheckOutputWritable(report_path, "--report");
@@ -197,9 +197,8 @@ std::unique_ptr<ServerSession> StartCheckedSession(const GlobalOptions& global,
 // refused campaign leaves no database behind for the next attempt to trip over.
 std::unique_ptr<ResultStore> BindDatabase(const std::string& db_path, const CampaignPlan& plan,
                                           const std::vector<const WorkItem*>& items, bool force) {
-  std::error_code ignored;
-  const bool existed = std::filesystem::exists(db_path, ignored);
-  try {
+  // The store is closed by the time a failure removes the file it created.
+  return RemovingNewDatabaseOnFailure(db_path, [&] {
     std::unique_ptr<ResultStore> store = ResultStore::Open(db_path);
     AdoptOutcome adopted = store->AdoptCampaign(plan, force);
     if (adopted.replaced) {
@@ -211,10 +210,7 @@ std::unique_ptr<ResultStore> BindDatabase(const std::string& db_path, const Camp
     }
     store->RegisterItems(plan, items);
     return store;
-  } catch (...) {
-    if (!existed) RemoveDatabaseFiles(db_path);  // the store is closed by now
-    throw;
-  }
+  });
 }
 
 RunStats RunTodo(const GlobalOptions& global, const CampaignFlags& flags, const CampaignPlan& plan,
@@ -244,7 +240,7 @@ struct ShardOutcome {
   std::vector<StoredItem> failed_before;
 };
 
-ShardOutcome CollectOutcome(std::vector<StoredItem> all_items,
+ShardOutcome CollectOutcome(const std::vector<StoredItem>& all_items,
                             const std::vector<const WorkItem*>& shard_items,
                             const RunStats& stats) {
   std::set<std::string> in_shard, failed_now;
@@ -253,12 +249,11 @@ ShardOutcome CollectOutcome(std::vector<StoredItem> all_items,
   for (const ItemFailure& failure : stats.failures)
     failed_now.insert(failure.key);
   ShardOutcome outcome;
-  for (StoredItem& item : all_items) {
+  for (const StoredItem& item : all_items) {
     if (!in_shard.count(item.key)) continue;
     if (item.status == "pending") ++outcome.pending;
     if (item.status != "failed") continue;
-    (failed_now.count(item.key) ? outcome.failed_this_run : outcome.failed_before)
-        .push_back(std::move(item));
+    (failed_now.count(item.key) ? outcome.failed_this_run : outcome.failed_before).push_back(item);
   }
   return outcome;
 }
@@ -282,16 +277,23 @@ void PrintFailures(const std::vector<StoredItem>& failures, const char* what,
 bool WriteCampaignOutputs(const GlobalOptions& global, const CampaignFlags& flags,
                           ResultStore& store, const std::string& report_path) {
   bool exported = true;
-  for (const auto& [csv, json] :
-       {std::pair(flags.csv, std::string()), std::pair(std::string(), flags.json)}) {
-    if (csv.empty() && json.empty()) continue;
+  std::optional<std::vector<ResultRow>> rows;  // loaded once, for whichever export comes first
+  const auto attempt = [&](const std::string& path, const auto& write) {
+    if (path.empty()) return;
     try {
-      ExportResults(store, csv, json, flags.with_trajectories);
+      if (!rows) rows = store.LoadResults(flags.with_trajectories);
+      write(path, *rows);
     } catch (const CommandError& error) {
       std::fprintf(stderr, "graspctl: export: %s\n", error.what());
       exported = false;
     }
-  }
+  };
+  attempt(flags.csv, [](const std::string& path, const std::vector<ResultRow>& loaded) {
+    WriteCsvExport(path, loaded);
+  });
+  attempt(flags.json, [&](const std::string& path, const std::vector<ResultRow>& loaded) {
+    WriteJsonExport(path, store, loaded);
+  });
   if (report_path.empty()) return exported;
   try {
     report::WriteReport(store, report_path, report::ReportOptions{});
@@ -347,15 +349,15 @@ int RunCampaign(const GlobalOptions& global, const CampaignFlags& flags) {
   }
   if (session) session->StopLocal();
 
-  const ShardOutcome outcome = CollectOutcome(store->LoadItems(), shard_items, stats);
+  const std::vector<StoredItem> all_items = store->LoadItems();
+  const ShardOutcome outcome = CollectOutcome(all_items, shard_items, stats);
   PrintFailures(outcome.failed_this_run, "failed", db_path);
   PrintFailures(outcome.failed_before, "failed in an earlier run, not retried in this one",
                 db_path);
 
   const bool export_to_stdout = flags.csv == "-" || flags.json == "-";
   if (!flags.no_summary) {
-    std::string table =
-        FormatSummaryTable(Summarize(store->LoadItems(), store->LoadResults(false)));
+    std::string table = FormatSummaryTable(Summarize(all_items, store->LoadResults(false)));
     std::fputs(table.c_str(), export_to_stdout ? stderr : stdout);
   }
   const bool exported = WriteCampaignOutputs(global, flags, *store, report_path);
@@ -425,10 +427,8 @@ void CheckMergeInputs(const std::vector<std::string>& inputs) {
       first_name = campaign->name;
       first_hash = campaign->hash;
     } else if (campaign->hash != first_hash) {
-      throw DatabaseError(Cat("'", input, "' holds campaign '", campaign->name, "' (",
-                              campaign->hash.substr(0, 12), "), '", first_path, "' holds '",
-                              first_name, "' (", first_hash.substr(0, 12),
-                              "): only shards of one campaign can be merged"));
+      throw DatabaseError(ShardMismatchMessage(input, campaign->name, campaign->hash, first_path,
+                                               first_name, first_hash));
     }
   }
 }
@@ -456,14 +456,7 @@ void MergeInto(const std::string& output, const std::vector<std::string>& inputs
 int RunMerge(const MergeFlags& flags) {
   const std::vector<std::string> inputs = MergeInputs(flags);
   CheckMergeInputs(inputs);
-  std::error_code ignored;
-  const bool existed = std::filesystem::exists(flags.output, ignored);
-  try {
-    MergeInto(flags.output, inputs);
-  } catch (...) {
-    if (!existed) RemoveDatabaseFiles(flags.output);
-    throw;
-  }
+  RemovingNewDatabaseOnFailure(flags.output, [&] { MergeInto(flags.output, inputs); });
   return kExitOk;
 }
 

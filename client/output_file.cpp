@@ -49,9 +49,9 @@ std::string WhyNotWritable(const std::string& path) {
   return "";
 }
 
-void CheckOutputWritable(const std::string& path, std::string_view flag) {
+void CheckOutputWritable(const std::string& path, std::string_view flag, int exit_code) {
   const std::string why = WhyNotWritable(path);
-  if (!why.empty()) throw UsageError(Cat(flag, " '", path, "': ", why));
+  if (!why.empty()) throw CommandError(exit_code, Cat(flag, " '", path, "': ", why));
 }
 
 void WriteOutputFile(const std::string& path, const std::function<void(std::ostream&)>& write) {

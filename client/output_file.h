@@ -10,13 +10,16 @@
 #include <string>
 #include <string_view>
 
+#include "client/exit_codes.h"
+
 namespace graspd::client {
 
 // Why graspctl could not write `path` later ("" when it can): a missing folder, a folder that
 // is not writable, a folder in its place. "" and "-" (stdout) pass. Leaves nothing behind.
 std::string WhyNotWritable(const std::string& path);
-// @throws CommandError(kExitUsage) "FLAG 'PATH': why" when WhyNotWritable has a reason.
-void CheckOutputWritable(const std::string& path, std::string_view flag);
+// @throws CommandError(exit_code) "FLAG 'PATH': why" when WhyNotWritable has a reason.
+void CheckOutputWritable(const std::string& path, std::string_view flag,
+                         int exit_code = kExitUsage);
 
 // Writes `path` with `write`: to PATH.partial beside it, renamed over PATH once complete. "-"
 // is stdout; an existing file that is not a regular one (/dev/null, a pipe) is written

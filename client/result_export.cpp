@@ -97,16 +97,21 @@ nlohmann::json ResultsToJson(const std::optional<CampaignRecord>& campaign,
   return out;
 }
 
+void WriteCsvExport(const std::string& path, const std::vector<ResultRow>& rows) {
+  WriteOutputFile(path, [&](std::ostream& out) { WriteResultsCsv(out, rows); });
+}
+
+void WriteJsonExport(const std::string& path, ResultStore& store,
+                     const std::vector<ResultRow>& rows) {
+  json document = ResultsToJson(store.LoadCampaign(), store.LoadItems(), rows);
+  WriteOutputFile(path, [&](std::ostream& out) { out << document.dump(2) << '\n'; });
+}
+
 void ExportResults(ResultStore& store, const std::string& csv_path, const std::string& json_path,
                    bool with_trajectories) {
-  std::vector<ResultRow> rows = store.LoadResults(with_trajectories);
-  if (!csv_path.empty()) {
-    WriteOutputFile(csv_path, [&](std::ostream& out) { WriteResultsCsv(out, rows); });
-  }
-  if (!json_path.empty()) {
-    json document = ResultsToJson(store.LoadCampaign(), store.LoadItems(), rows);
-    WriteOutputFile(json_path, [&](std::ostream& out) { out << document.dump(2) << '\n'; });
-  }
+  const std::vector<ResultRow> rows = store.LoadResults(with_trajectories);
+  if (!csv_path.empty()) WriteCsvExport(csv_path, rows);
+  if (!json_path.empty()) WriteJsonExport(json_path, store, rows);
 }
 
 }  // namespace graspd::client

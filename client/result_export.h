@@ -22,8 +22,13 @@ nlohmann::json ResultsToJson(const std::optional<CampaignRecord>& campaign,
                              const std::vector<StoredItem>& items,
                              const std::vector<ResultRow>& rows);
 
-// Writes the files ("-" is stdout; empty skips), each whole or not at all (output_file.h).
-// @throws CommandError(kExitUsage) if a file cannot be written.
+// Each writes its file ("-" is stdout) from rows already loaded, whole or not at all
+// (output_file.h). @throws CommandError(kExitUsage) if the file cannot be written.
+void WriteCsvExport(const std::string& path, const std::vector<ResultRow>& rows);
+void WriteJsonExport(const std::string& path, ResultStore& store,
+                     const std::vector<ResultRow>& rows);
+
+// Both of the above (empty paths skip), from one load of the results.
 void ExportResults(ResultStore& store, const std::string& csv_path, const std::string& json_path,
                    bool with_trajectories);
 

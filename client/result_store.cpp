@@ -438,10 +438,8 @@ MergeOutcome ResultStore::MergeFrom(const std::string& source_path) {
     SqliteStatement ours(db_, "SELECT name, hash FROM main.campaign WHERE id = 1");
     if (ours.Step()) {
       if (ours.Text(1) != their_hash) {
-        throw DatabaseError(Cat("'", source_path, "' holds campaign '", their_name, "' (",
-                                ShortHash(their_hash), "), '", db_.path(), "' holds '",
-                                ours.Text(0), "' (", ShortHash(ours.Text(1)),
-                                "): only shards of one campaign can be merged"));
+        throw DatabaseError(ShardMismatchMessage(source_path, their_name, their_hash, db_.path(),
+                                                 ours.Text(0), ours.Text(1)));
       }
     } else {
       db_.Execute("INSERT INTO main.campaign SELECT * FROM source.campaign");
@@ -550,6 +548,14 @@ int64_t ResultStore::CountResults() {
   SqliteStatement count(db_, "SELECT COUNT(*) FROM results");
   count.Step();
   return count.Int(0);
+}
+
+std::string ShardMismatchMessage(const std::string& path, const std::string& name,
+                                 const std::string& hash, const std::string& other_path,
+                                 const std::string& other_name, const std::string& other_hash) {
+  return Cat("'", path, "' holds campaign '", name, "' (", ShortHash(hash), "), '", other_path,
+             "' holds '", other_name, "' (", ShortHash(other_hash),
+             "): only shards of one campaign can be merged");
 }
 
 void RemoveDatabaseFiles(const std::string& path) {

@@ -18,6 +18,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -51,6 +52,26 @@ struct ResultRow {
 // Removes a database file and its -wal, -shm and -journal companions (a database this
 // graspctl created and must not leave behind). No error if they are missing.
 void RemoveDatabaseFiles(const std::string& path);
+
+// Runs `body`; if it throws and `path` did not exist before, removes the database files it
+// left (RemoveDatabaseFiles) and rethrows. `body` must have closed its store by then.
+template <typename Body>
+auto RemovingNewDatabaseOnFailure(const std::string& path, Body&& body) {
+  std::error_code ignored;
+  const bool existed = std::filesystem::exists(path, ignored);
+  try {
+    return body();
+  } catch (...) {
+    if (!existed) RemoveDatabaseFiles(path);
+    throw;
+  }
+}
+
+// Why `path` (campaign `name`, `hash`) cannot be merged with `other_path` (`other_name`,
+// `other_hash`): they hold different campaigns.
+std::string ShardMismatchMessage(const std::string& path, const std::string& name,
+                                 const std::string& hash, const std::string& other_path,
+                                 const std::string& other_name, const std::string& other_hash);
 
 // Whether a trial counts as a successful grasp: a physics trial that HELD the object, or a
 // kinematic closure whose real contacts are in force closure (kinematic mode has no "held").
