@@ -192,10 +192,10 @@ std::shared_ptr<const MeshObject> LoadMeshObjectFromFile(const std::filesystem::
 
 std::shared_ptr<const MeshObject> LoadMeshObjectFromBytes(std::string_view bytes, MeshFormat format,
                                                           const MeshLimits& limits,
-                                                          std::string_view name,
+                                                          std::string_view name, double scale_to_m,
                                                           const MeshObjectOptions& options) {
-  return MeshObject::Create(LoadMeshFromBytes(bytes, format, limits, name), std::string(name),
-                            options);
+  return MeshObject::Create(LoadMeshFromBytes(bytes, format, limits, name, scale_to_m),
+                            std::string(name), options);
 }
 
 }  // namespace graspd::geometry

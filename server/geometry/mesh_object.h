@@ -67,13 +67,15 @@ class MeshObject final : public ObjectModel {
   TriangleMesh planning_mesh_;
 };
 
-// Load, validate and build in one call. @throws std::invalid_argument as the loader does.
+// Load, validate and build in one call (bytes in units of scale_to_m metres, as
+// LoadMeshFromBytes). @throws std::invalid_argument as the loader does.
 std::shared_ptr<const MeshObject> LoadMeshObjectFromFile(
     const std::filesystem::path& path, const MeshLimits& limits = {},
     const MeshObjectOptions& options = {}, std::optional<MeshFormat> format = std::nullopt);
 std::shared_ptr<const MeshObject> LoadMeshObjectFromBytes(std::string_view bytes, MeshFormat format,
                                                           const MeshLimits& limits = {},
                                                           std::string_view name = "mesh bytes",
+                                                          double scale_to_m = 1.0,
                                                           const MeshObjectOptions& options = {});
 
 }  // namespace graspd::geometry

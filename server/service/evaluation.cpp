@@ -28,24 +28,25 @@ absl::StatusOr<double> OrDefault(double value, double fallback, double lo, doubl
   return value;
 }
 
-// The lift preset's own move: 0.1 m in 0.5 s (sim::LiftPhase's defaults).
-constexpr double kPresetLift_m = 0.1;
-constexpr double kPresetLiftDuration_s = 0.5;
+// The lift preset's own move and hold (sim::LiftPhase's and sim::HoldPhase's defaults).
+const sim::LiftPhase kPresetLift;
+const sim::HoldPhase kPresetHold;
 
 // A lift of `height_m`: a higher lift takes longer, so that the palm's peak acceleration
 // (SmoothStep: 5.77 h / T^2) never exceeds the preset's and a tall lift does not turn into a
 // shake; a lower one keeps the preset's duration.
 double LiftDuration(double height_m) {
-  return kPresetLiftDuration_s * std::sqrt(std::max(1.0, height_m / kPresetLift_m));
+  return kPresetLift.duration_s * std::sqrt(std::max(1.0, height_m / kPresetLift.distance_m));
 }
 
 // Sets every Lift and Hold phase of `protocol` from the request's LiftProtocol.
 absl::Status ApplyLift(const v1::LiftProtocol& lift, const std::string& field,
                        sim::TrialProtocol& protocol) {
-  absl::StatusOr<double> height =
-      OrDefault(lift.lift_height_m(), kPresetLift_m, 0.0, 1.0, field + ".lift_height_m", "m");
+  absl::StatusOr<double> height = OrDefault(lift.lift_height_m(), kPresetLift.distance_m, 0.0, 1.0,
+                                            field + ".lift_height_m", "m");
   if (!height.ok()) return height.status();
-  absl::StatusOr<double> hold = OrDefault(lift.hold_s(), 1.0, 0.0, 10.0, field + ".hold_s", "s");
+  absl::StatusOr<double> hold =
+      OrDefault(lift.hold_s(), kPresetHold.duration_s, 0.0, 10.0, field + ".hold_s", "s");
   if (!hold.ok()) return hold.status();
   for (sim::Phase& phase : protocol.phases) {
     if (auto* up = std::get_if<sim::LiftPhase>(&phase)) {
@@ -70,16 +71,8 @@ absl::StatusOr<sim::TrialProtocol> ShakeFromProto(const v1::ShakeProtocol& shake
   absl::StatusOr<double> duration =
       OrDefault(shake.duration_s(), 2.0, 0.0, 10.0, "protocol.shake.duration_s", "s");
   if (!duration.ok()) return duration.status();
-  sim::TrialProtocol protocol = sim::ShakeProtocol(*amplitude, *frequency);
+  sim::TrialProtocol protocol = sim::ShakeProtocol(*amplitude, *frequency, *duration);
   if (absl::Status s = ApplyLift(shake.lift(), "protocol.shake.lift", protocol); !s.ok()) return s;
-  const auto shakes =
-      std::count_if(protocol.phases.begin(), protocol.phases.end(),
-                    [](const sim::Phase& p) { return std::holds_alternative<sim::ShakePhase>(p); });
-  for (sim::Phase& phase : protocol.phases) {
-    if (auto* shaking = std::get_if<sim::ShakePhase>(&phase)) {
-      shaking->duration_s = *duration / static_cast<double>(shakes);
-    }
-  }
   return protocol;
 }
 
@@ -190,12 +183,10 @@ absl::StatusOr<EvaluationSettings> PrepareEvaluation(const v1::EvaluateGraspsReq
     absl::StatusOr<sim::TrialProtocol> protocol = PhasesFromProto(p);
     if (!protocol.ok()) return protocol.status();
     out.protocol = *std::move(protocol);
-  } catch (const std::invalid_argument& e) {
-    return absl::InvalidArgumentError(Cat("protocol: ", e.what()));
-  }
-  if (absl::Status s = ApplyThresholds(p.thresholds(), out.protocol.thresholds); !s.ok()) return s;
-  // The presets and the request's numbers together, by the simulator's own rules.
-  try {
+    if (absl::Status s = ApplyThresholds(p.thresholds(), out.protocol.thresholds); !s.ok()) {
+      return s;
+    }
+    // The presets and the request's numbers together, by the simulator's own rules.
     sim::ValidateProtocol(out.protocol);
   } catch (const std::invalid_argument& e) {
     return absl::InvalidArgumentError(Cat("protocol: ", e.what()));

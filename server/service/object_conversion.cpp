@@ -211,8 +211,7 @@ absl::StatusOr<std::shared_ptr<const geometry::MeshObject>> MeshFromProto(
   try {
     absl::StatusOr<geometry::MeshFormat> format = FormatOf(mesh, field);
     if (!format.ok()) return format.status();
-    return geometry::MeshObject::Create(
-        geometry::LoadMeshFromBytes(mesh.data(), *format, mesh_limits, source, *scale), source);
+    return geometry::LoadMeshObjectFromBytes(mesh.data(), *format, mesh_limits, source, *scale);
   } catch (const geometry::MeshTooLargeError& e) {
     return absl::ResourceExhaustedError(Cat(field, ": ", e.what()));
   } catch (const std::invalid_argument& e) {

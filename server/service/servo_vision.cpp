@@ -115,9 +115,6 @@ absl::Status CheckSimulatedCameras(const v1::SimulatedCameras& c, const std::str
   for (const absl::Status& s : checks) {
     if (!s.ok()) return s;
   }
-  if (c.has_left_camera_pose_in_world()) {
-    return FromProto(c.left_camera_pose_in_world(), field + ".left_camera_pose_in_world").status();
-  }
   return absl::OkStatus();
 }
 

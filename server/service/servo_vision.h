@@ -29,10 +29,11 @@ namespace graspd::service {
 absl::StatusOr<vision::StereoCalibration> CalibrationFromProto(const v1::StereoCalibration& c,
                                                                const std::string& field);
 
-// Every field of SimulatedCameras in its documented range (sizes, focal length, baseline,
-// noise, truth noise, the left camera's pose), whichever pose source `use_truth` picks: a
-// request is valid or not whatever it asks the server to use. InvalidArgument naming
-// `field`.<name> (e.g. "setup.simulated.width_px").
+// Every number of SimulatedCameras in its documented range (sizes, focal length, baseline,
+// noise, truth noise), whichever pose source `use_truth` picks: a request is valid or not
+// whatever it asks the server to use. InvalidArgument naming `field`.<name> (e.g.
+// "setup.simulated.width_px"). The left camera's pose is read, and so checked, by the caller
+// (servo_stream.cpp: CheckCameras).
 absl::Status CheckSimulatedCameras(const v1::SimulatedCameras& cameras, const std::string& field);
 
 // An ideal parallel rig for SimulatedCameras (checked by CheckSimulatedCameras), its left

@@ -2,6 +2,7 @@
 #include "server/sim/trial_protocol.h"
 
 #include <cmath>
+#include <iterator>
 
 #include "server/common/check.h"
 #include "server/common/strings.h"
@@ -86,7 +87,7 @@ TrialProtocol LiftProtocol() {
   return p;
 }
 
-TrialProtocol ShakeProtocol(double amplitude_m, double frequency_hz) {
+TrialProtocol ShakeProtocol(double amplitude_m, double frequency_hz, double duration_s) {
   TrialProtocol p;
   p.name = "shake";
   p.phases = Lifted();
@@ -96,6 +97,7 @@ TrialProtocol ShakeProtocol(double amplitude_m, double frequency_hz) {
     shake.axis_W = axis;
     shake.amplitude_m = amplitude_m;
     shake.frequency_hz = frequency_hz;
+    shake.duration_s = duration_s / static_cast<double>(std::size(axes));
     p.phases.emplace_back(shake);
   }
   return p;

@@ -136,11 +136,13 @@ struct TrialProtocol {
 // Presets. Each starts with Approach + Close (defaults above).
 //   lift      + Lift 0.1 m (0.5 s) + Hold 1 s: about 2.3 s simulated (closing takes 0.6-0.9 s).
 TrialProtocol LiftProtocol();
-//   shake     lift's phases + Shake along z_W then x_W, 1 s each; by default 5 cm at 5 Hz,
+//   shake     lift's phases + Shake along z_W then x_W, sharing duration_s (1 s each by
+//             default); by default 5 cm at 5 Hz,
 //             peaks of A (2 pi f)^2 = 4.9 g: a hard shake, since the BH8's 2 kg fingertips
 //             squeeze a light object with ~100-150 N and hold it through anything gentler unless
 //             friction is very low.
-TrialProtocol ShakeProtocol(double amplitude_m = 0.05, double frequency_hz = 5.0);
+TrialProtocol ShakeProtocol(double amplitude_m = 0.05, double frequency_hz = 5.0,
+                            double duration_s = 2.0);
 //   gravity6  Approach + Close + Gravity along +x, -x, +y, -y, +z, -z of H in turn.
 TrialProtocol Gravity6Protocol(double duration_s = 0.5);
 //   tug       lift's phases + pulls of k m g along +x, -x, +y, -y of H and +z_H (out of the

@@ -29,12 +29,21 @@ Image MakeImage(int width, int height, int channels, std::uint8_t fill) {
   return image;
 }
 
-absl::Status ValidateImage(const Image& image, std::string_view field) {
-  if (image.width < 1 || image.width > kMaxImageSide || image.height < 1 ||
-      image.height > kMaxImageSide) {
-    return absl::InvalidArgumentError(Cat(field, " size ", image.width, "x", image.height,
+namespace {
+
+// Each side in [1, kMaxImageSide], for a decoded image and for an encoded one's header alike.
+absl::Status CheckImageSides(int width, int height, std::string_view field) {
+  if (width < 1 || width > kMaxImageSide || height < 1 || height > kMaxImageSide) {
+    return absl::InvalidArgumentError(Cat(field, " size ", width, "x", height,
                                           ": each side must be in [1, ", kMaxImageSide, "]"));
   }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::Status ValidateImage(const Image& image, std::string_view field) {
+  if (absl::Status s = CheckImageSides(image.width, image.height, field); !s.ok()) return s;
   if (image.channels != 1 && image.channels != 3) {
     return absl::InvalidArgumentError(
         Cat(field, " channels = ", image.channels, ": must be 1 (grey) or 3 (BGR)"));
@@ -149,11 +158,7 @@ absl::StatusOr<Image> DecodeImage(std::string_view bytes, std::string_view field
   // header declares before it finds the data missing.
   const absl::StatusOr<EncodedImageSize> size = ReadEncodedImageSize(bytes, field);
   if (!size.ok()) return size.status();
-  if (size->width < 1 || size->width > kMaxImageSide || size->height < 1 ||
-      size->height > kMaxImageSide) {
-    return absl::InvalidArgumentError(Cat(field, " size ", size->width, "x", size->height,
-                                          ": each side must be in [1, ", kMaxImageSide, "]"));
-  }
+  if (absl::Status s = CheckImageSides(size->width, size->height, field); !s.ok()) return s;
   const bool png = IsPng(AsBytes(bytes));
   cv::Mat decoded;
   try {
