@@ -3,10 +3,13 @@
 //   *_QhullDefault       plain qhull, default options ("qhull": C-0 Qx merging), a fresh qhT
 //                        per call, as a straightforward implementation would call it;
 //   *_QhullTuned         the library's ConvexHull6 ("Q0" + verification, reused qhT);
+//   *_QhullNearest/Whole eps1 from the nearest facet only (ComputeInscribedBall, what kQhull
+//                        and kAuto use) / from the whole "Q0" hull (Compute);
 //   *_Enumeration / Auto the library's facet enumeration (epsilon.h) / its automatic choice.
 // Every benchmark includes building the primitive wrenches from the contacts.
 // Grasps: three contacts 120 degrees apart on the equator of a 40 mm sphere (the BH8's three
-// fingertips) and four at a regular tetrahedron's vertices; mu = 0.5, 8 cone edges.
+// fingertips), four at a regular tetrahedron's vertices, and seven around a 35 mm cylinder (a
+// power grasp's links and palm); mu = 0.5, 8 cone edges.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -48,6 +51,20 @@ std::vector<Contact> Triple() {
 
 std::vector<Contact> Quad() {
   return OnSphere({{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}}, 0.04);
+}
+
+// A power grasp of a 35 mm cylinder (the sim's benchmark object): proximal and distal links of
+// three fingers and the palm, 7 contacts around it at two heights (56 wrenches).
+std::vector<Contact> Wrap() {
+  std::vector<Contact> contacts;
+  const double r = 0.035;
+  const double angles[] = {0.0, 0.9, 2.2, 3.14159, 4.1, 5.3, 5.9};
+  const double heights[] = {0.0, 0.02, -0.015, 0.01, 0.02, -0.02, 0.015};
+  for (int i = 0; i < 7; ++i) {
+    const Eigen::Vector3d d(std::cos(angles[i]), std::sin(angles[i]), 0.0);
+    contacts.push_back({r * d + Eigen::Vector3d(0.0, 0.0, heights[i]), -d});
+  }
+  return contacts;
 }
 
 // The naive baseline: plain qhull with default options and a fresh qhT, min over facets of
@@ -138,12 +155,34 @@ void BM_EpsilonL1_4Contacts_Enumeration(benchmark::State& s) {
 void BM_EpsilonL1_4Contacts_QhullDefault(benchmark::State& s) {
   EpsilonL1QhullDefault(s, Quad());
 }
+// Seven contacts: the nearest-facet hull (what kAuto and kQhull use) against the whole hull.
+void BM_EpsilonL1_7Contacts_QhullNearest(benchmark::State& s) {
+  EpsilonL1With(s, Wrap(), HullMethod::kQhull);
+}
+void BM_EpsilonL1_7Contacts_QhullWhole(benchmark::State& s) {
+  WrenchSpace ws;
+  ConvexHull6 hull;
+  for (auto _ : s) {
+    ws.Assign(Wrap(), kCone, {});
+    benchmark::DoNotOptimize(hull.Compute(ws.wrenches(), false).min_offset);
+  }
+}
+void BM_EpsilonL1_7Contacts_QhullDefault(benchmark::State& s) {
+  EpsilonL1QhullDefault(s, Wrap());
+}
+void BM_EpsilonL1_4Contacts_QhullNearest(benchmark::State& s) {
+  EpsilonL1With(s, Quad(), HullMethod::kQhull);
+}
 BENCHMARK(BM_EpsilonL1_3Contacts_Auto)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EpsilonL1_3Contacts_QhullTuned)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EpsilonL1_3Contacts_QhullDefault)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EpsilonL1_4Contacts_Auto)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EpsilonL1_4Contacts_Enumeration)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EpsilonL1_4Contacts_QhullDefault)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EpsilonL1_4Contacts_QhullNearest)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EpsilonL1_7Contacts_QhullNearest)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EpsilonL1_7Contacts_QhullWhole)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EpsilonL1_7Contacts_QhullDefault)->Unit(benchmark::kMicrosecond);
 
 void EpsilonLInfWith(benchmark::State& state, const std::vector<Contact>& contacts,
                      HullMethod method) {

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <csetjmp>
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
@@ -29,6 +30,69 @@ constexpr const char* kMergingOptions = "qhull";
 constexpr const char* kMergingVolumeOptions = "qhull FA";
 constexpr const char* kJoggleOptions = "qhull QJ";
 constexpr const char* kJoggleVolumeOptions = "qhull QJ FA";
+
+// The facet nearest the origin: the smallest offset b_F (qhull's hyperplane is
+// normal.x + offset = 0, inside negative, so b_F = -offset).
+facetT* NearestFacet(qhT* qh) {
+  facetT* nearest = nullptr;
+  for (facetT* f = qh->facet_list; f != nullptr && f->next != nullptr; f = f->next) {
+    if (nearest == nullptr || f->offset > nearest->offset) nearest = f;
+  }
+  return nearest;
+}
+
+// The point furthest beyond facet f by more than tolerance, or -1 if none is.
+int FurthestBeyond(const facetT* f, const double* points, int n, double tolerance) {
+  int furthest = -1;
+  double best = tolerance;
+  for (int p = 0; p < n; ++p) {
+    const double* x = points + kDim * p;
+    double d = f->offset;
+    for (int a = 0; a < kDim; ++a)
+      d += f->normal[a] * x[a];
+    if (d > best) {
+      best = d;
+      furthest = p;
+    }
+  }
+  return furthest;
+}
+
+// What growing a partial hull towards the origin ended with.
+struct Growth {
+  bool supported = false;  // the nearest facet has every point on its inner side
+  double offset = 0.0;     // that facet's b_F
+};
+
+// The loop of convex_hull.h's "Nearest facet only": qh holds the hull of the points flagged in
+// in_hull; adds the furthest point beyond the nearest facet until none is. qhull reports errors
+// by longjmp to qh->errexit, so this function holds no object with a destructor and keeps its
+// state in *growth and in_hull, which a longjmp leaves as they were.
+void GrowTowardsOrigin(qhT* qh, double* points, int n, double tolerance, char* in_hull,
+                       Growth* growth) {
+  growth->supported = false;
+  if (setjmp(qh->errexit) != 0) {
+    qh->NOerrexit = True;
+    return;
+  }
+  qh->NOerrexit = False;
+  for (;;) {
+    facetT* nearest = NearestFacet(qh);
+    if (nearest == nullptr || nearest->normal == nullptr) break;
+    const int furthest = FurthestBeyond(nearest, points, n, tolerance);
+    if (furthest < 0) {
+      growth->supported = true;
+      growth->offset = -nearest->offset;
+      break;
+    }
+    // A point already in the partial hull beyond its own facet: qhull's rounding, not ours to
+    // resolve here (Compute's merging passes are).
+    if (in_hull[furthest] != 0) break;
+    in_hull[furthest] = 1;
+    if (!qh_addpoint(qh, points + kDim * furthest, nearest, False)) break;
+  }
+  qh->NOerrexit = True;
+}
 
 }  // namespace
 
@@ -77,11 +141,13 @@ struct ConvexHull6::Impl {
     return text.substr(0, std::min<std::size_t>(end, 400));
   }
 
-  // True if no facet is flipped and every input point lies inside every facet's half-space.
-  bool Verified(int n, double tolerance) {
+  // True if no facet is flipped and every input point (every flagged one, given flags) lies
+  // inside every facet's half-space.
+  bool Verified(int n, double tolerance, const char* only = nullptr) {
     for (facetT* f = qh.facet_list; f != nullptr && f->next != nullptr; f = f->next) {
       if (f->flipped || f->normal == nullptr) return false;
       for (int p = 0; p < n; ++p) {
+        if (only != nullptr && only[p] == 0) continue;
         const double* x = &points[static_cast<std::size_t>(kDim * p)];
         double d = f->offset;
         for (int a = 0; a < kDim; ++a)
@@ -136,6 +202,64 @@ HullSummary ConvexHull6::Compute(
   if (code == qh_ERRsingular) return {};
   throw std::runtime_error("ConvexHull6: qhull failed (exit " + std::to_string(code) +
                            "): " + impl.Message() + " (merging pass: " + merge_error + ")");
+}
+
+InscribedBall ConvexHull6::ComputeInscribedBall(
+    const Eigen::Ref<const Eigen::Matrix<double, 6, Eigen::Dynamic>>& points) {
+  GRASPD_CHECK_ARG(points.allFinite(), "ConvexHull6: points must be finite");
+  const int n = static_cast<int>(points.cols());
+  if (n <= kDim) return {};
+  const auto whole_hull = [&] {
+    const HullSummary summary = Compute(points, /*want_volume=*/false);
+    InscribedBall ball;
+    ball.full_dimensional = summary.full_dimensional;
+    ball.radius = summary.full_dimensional ? std::max(0.0, summary.min_offset) : 0.0;
+    ball.points_used = n;
+    ball.num_facets = summary.num_facets;
+    return ball;
+  };
+
+  // The start: the support points of +-e_k, first in impl.points (qhull builds on those, and
+  // the others, behind them in the same array, are added from there).
+  Impl& impl = *impl_;
+  in_hull_.assign(static_cast<std::size_t>(n), 0);
+  order_.clear();
+  for (int axis = 0; axis < kDim; ++axis) {
+    for (const double sign : {1.0, -1.0}) {
+      Eigen::Index support = 0;
+      (sign * points.row(axis)).maxCoeff(&support);
+      if (in_hull_[static_cast<std::size_t>(support)] == 0) {
+        in_hull_[static_cast<std::size_t>(support)] = 1;
+        order_.push_back(static_cast<int>(support));
+      }
+    }
+  }
+  const int start = static_cast<int>(order_.size());
+  if (start <= kDim) return whole_hull();  // too few distinct supports for a simplex
+  for (int p = 0; p < n; ++p) {
+    if (in_hull_[static_cast<std::size_t>(p)] == 0) order_.push_back(p);
+  }
+  impl.points.resize(static_cast<std::size_t>(kDim * n));
+  for (int p = 0; p < n; ++p) {
+    Eigen::Map<Eigen::Matrix<double, 6, 1>>(&impl.points[static_cast<std::size_t>(kDim * p)]) =
+        points.col(order_[static_cast<std::size_t>(p)]);
+  }
+  // in_hull_ from here on is in impl.points' order: the first `start` points.
+  std::fill(in_hull_.begin(), in_hull_.end(), 0);
+  std::fill(in_hull_.begin(), in_hull_.begin() + start, 1);
+
+  const double tolerance = kHullVerifyTolerance * points.cwiseAbs().maxCoeff() + 1e-12;
+  if (impl.Run(start, kFastOptions) != qh_ERRnone) return whole_hull();
+  Growth growth;
+  GrowTowardsOrigin(&impl.qh, impl.points.data(), n, tolerance, in_hull_.data(), &growth);
+  if (!growth.supported || !impl.Verified(n, tolerance, in_hull_.data())) return whole_hull();
+  InscribedBall ball;
+  ball.full_dimensional = true;
+  ball.radius = std::max(0.0, growth.offset);
+  ball.refined = true;
+  ball.points_used = static_cast<int>(std::count(in_hull_.begin(), in_hull_.end(), 1));
+  ball.num_facets = impl.qh.num_facets;
+  return ball;
 }
 
 }  // namespace graspd::metrics

@@ -17,6 +17,21 @@
 // reported as not full-dimensional, not as an error. No output is produced; qhull's messages
 // go to an in-memory stream and are quoted in exceptions.
 //
+// Nearest facet only (InscribedBall). eps1 needs only the facet of W nearest the origin, not all
+// of them: a 6-contact wrench hull (48 points) has about 2500 facets, while the facets near the
+// origin are spanned by a dozen or two of the points. InscribedBall grows a hull of a subset S
+// towards the origin. It starts from the support points of the 12 directions +-e_k and then
+// repeats: take the facet F of hull(S) nearest the origin (offset b); if some point lies
+// beyond F by more than kHullVerifyTolerance, add the furthest one (qhull's qh_addpoint) and
+// repeat; else stop. At the stop, hull(S) lies inside hull(all), so the ball of radius b about
+// the origin lies inside hull(all), and F's hyperplane has every point on its inner side, so
+// no larger ball does: the radius is max(0, b) exactly (up to the tolerance), whether or not
+// the origin is inside. Each step adds a point, so it ends. The final partial hull is checked
+// like a "Q0" hull (no flipped facet, its points inside every facet); if it fails, qhull errs,
+// or a point comes up twice, the answer comes from Compute instead. On the sim's closing
+// contacts (32-56 wrenches) it used 12-19 points and 3-9 steps, about 13x less time than
+// Compute (bench/metrics: BM_EpsilonL1_6Contacts_*).
+//
 // Units: those of the points. Threading: a ConvexHull6 owns one qhT (qhull's per-call state,
 // kept between calls so qhull's small-block memory pools are reused) and must be used by one
 // thread at a time; distinct objects are independent (qhull_r has no globals).
@@ -24,6 +39,7 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <vector>
 
 namespace graspd::metrics {
 
@@ -42,6 +58,15 @@ struct HullSummary {
   HullPass pass = HullPass::kUnmerged;
 };
 
+// The largest origin-centred ball inside a hull: Ferrari and Canny's eps1 for a wrench set.
+struct InscribedBall {
+  bool full_dimensional = false;  // false: the points span less than R^6 (radius 0)
+  double radius = 0.0;            // max(0, signed distance from the origin to the boundary)
+  bool refined = false;           // true: a partial hull (above); false: Compute's whole hull
+  int points_used = 0;            // points in the partial hull (all of them after a fallback)
+  int num_facets = 0;             // facets of the hull that gave the radius
+};
+
 class ConvexHull6 {
  public:
   ConvexHull6();
@@ -57,9 +82,16 @@ class ConvexHull6 {
   HullSummary Compute(const Eigen::Ref<const Eigen::Matrix<double, 6, Eigen::Dynamic>>& points,
                       bool want_volume);
 
+  // The ball above from the nearest facet only; same contract as Compute.
+  InscribedBall ComputeInscribedBall(
+      const Eigen::Ref<const Eigen::Matrix<double, 6, Eigen::Dynamic>>& points);
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+  // ComputeInscribedBall's buffers, kept so that a reused hull does not allocate.
+  std::vector<char> in_hull_;
+  std::vector<int> order_;
 };
 
 }  // namespace graspd::metrics

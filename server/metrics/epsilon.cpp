@@ -70,8 +70,7 @@ double EpsilonL1(const WrenchSpace& wrenches, ConvexHull6& hull, const EpsilonOp
   if (UseEnumerationForUnion(wrenches, options)) {
     return FromSupportMinimum(detail::MinSupportOverUnionFacets(wrenches));
   }
-  const HullSummary summary = hull.Compute(wrenches.wrenches(), /*want_volume=*/false);
-  return summary.full_dimensional ? std::max(0.0, summary.min_offset) : 0.0;
+  return hull.ComputeInscribedBall(wrenches.wrenches()).radius;
 }
 
 double EpsilonL1(const WrenchSpace& wrenches, const EpsilonOptions& options) {

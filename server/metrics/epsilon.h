@@ -38,13 +38,16 @@
 // complement of the directions chosen so far (Householder updates) and computes each
 // candidate's normal inside it; h is evaluated with an early exit once neither u nor -u can
 // beat the best so far.
-// kQhull: W1 = qhull of the primitive wrenches; Winf = qhull of the explicit Minkowski sum
+// kQhull: W1 = qhull of the primitive wrenches, grown only as far as its facet nearest the
+// origin (ConvexHull6::ComputeInscribedBall); Winf = qhull of the explicit Minkowski sum
 // (limited to kMaxMinkowskiPoints points). kAuto: W1 by enumeration while its candidate count
 // is at most auto_enumeration_factor * N^3 (N wrenches), else qhull; Linf always by
-// enumeration. The rule comes from costs measured on the development machine: enumeration
-// ~0.08 us per candidate, qhull ("Q0", convex_hull.h) ~0.04 us * N^3 for 12 <= N <= 48; so 3
-// contacts with 8 edges (899 candidates, N = 24) enumerate in ~70 us against ~650 us, and 4
-// contacts with 8 edges (30214 candidates, N = 32) go to qhull (~1.3 ms against ~2.5 ms).
+// enumeration. The rule comes from costs measured on the development machine (metrics_bench):
+// enumeration ~0.08 us per candidate; so 3 contacts with 8 edges (899 candidates, N = 24)
+// enumerate in ~90 us against ~800 us of qhull (the symmetric triple is degenerate enough
+// that the nearest-facet hull falls back to the whole one), and 4 contacts with 8 edges
+// (30214 candidates, N = 32) go to qhull (~1.2 ms against ~2.9 ms). With 7 contacts (N = 56)
+// the nearest-facet hull takes ~3 ms where the whole hull takes 14-26 ms.
 //
 // Units: epsilon in units of normal force (dimensionless for unit normal force). Deterministic,
 // no allocation in the enumeration; thread-safe given one ConvexHull6 per thread.

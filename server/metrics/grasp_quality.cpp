@@ -29,11 +29,13 @@ GraspQuality EvaluateGraspQuality(std::span<const Contact> contacts,
     forced.method = HullMethod::kFacetEnumeration;
     q.epsilon_l1 = EpsilonL1(ws, workspace.hull, forced);
     if (options.compute_volume) q.gws_volume = GraspWrenchSpaceVolume(ws, workspace.hull);
+  } else if (!options.compute_volume) {
+    q.epsilon_l1 = workspace.hull.ComputeInscribedBall(ws.wrenches()).radius;
   } else {
-    const HullSummary hull = workspace.hull.Compute(ws.wrenches(), options.compute_volume);
+    const HullSummary hull = workspace.hull.Compute(ws.wrenches(), /*want_volume=*/true);
     if (hull.full_dimensional) {
       q.epsilon_l1 = std::max(0.0, hull.min_offset);
-      q.gws_volume = options.compute_volume ? hull.volume : 0.0;
+      q.gws_volume = hull.volume;
     }
   }
   q.force_closure = q.epsilon_l1 > kForceClosureMargin;
