@@ -23,6 +23,7 @@ graspd_library(graspd_sim
     detail/cylinder_cylinder_collision.cpp
     detail/hand_rig.cpp
     detail/joint_space_contacts.cpp
+    detail/joint_space_joint_rows.cpp
     detail/joint_space_solver.cpp
     detail/narrow_phase_manifold.cpp
     detail/object_shape.cpp
@@ -32,5 +33,5 @@ graspd_library(graspd_sim
   PRIVATE_DEPS PkgConfig::BULLET ${GRASPD_HACD_LIBRARY})
 # The joint-space solver is bit-identical to Bullet's only with Bullet's roundings: Debian builds
 # it for plain x86-64, where no multiply-add is fused (detail/joint_space_solver.h).
-set_source_files_properties(detail/joint_space_solver.cpp PROPERTIES COMPILE_OPTIONS
-                            -ffp-contract=off)
+set_source_files_properties(detail/joint_space_solver.cpp detail/joint_space_joint_rows.cpp
+                            PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

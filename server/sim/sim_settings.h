@@ -109,8 +109,9 @@ struct SolverSettings {
   double coupling_erp = 0.8;
   double warmstarting_factor = 0.5;  // of the last step's contact impulses
   // Which code solves the constraints (detail/joint_space_solver.h): graspd's contact rows and
-  // sweeps, equal to Bullet's up to rounding and faster; graspd's sweeps on Bullet's rows,
-  // bit-identical to Bullet; or Bullet's own solver. The tests compare them.
+  // sweeps, equal to Bullet's up to rounding and faster; graspd's sweeps on Bullet's contact
+  // rows (and graspd's joint rows, which equal Bullet's), bit-identical to Bullet; or Bullet's
+  // own solver. The tests compare them.
   enum class Code { kGraspd, kGraspdSweeps, kBullet };
   Code code = Code::kGraspd;
 };

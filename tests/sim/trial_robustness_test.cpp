@@ -105,9 +105,11 @@ TEST(TrialDeterminismTest, SameRequestSameNumbers) {
 }
 
 // graspd's solver sweeps (server/sim/detail/joint_space_solver.h) are Bullet's less the
-// arithmetic on exact zeros: the same trials through Bullet's own sweeps give the same numbers
-// to the last bit, sampled every step - closing, lift and both shakes, and the object pulled six
-// ways (every row kind: motors, gears, limits, normals, cone friction and torsion).
+// arithmetic on exact zeros, and its motor and limit rows are Bullet's with each articulated-body
+// pass replaced by the column of H^-1 it computes: the same trials through Bullet's own solver
+// give the same numbers to the last bit, sampled every step - closing, lift and both shakes, and
+// the object pulled six ways (every row kind: motors, gears, limits, normals, cone friction and
+// torsion). A relative change of 1e-13 in a motor's or a limit's row fails it.
 TEST(TrialDeterminismTest, JointSpaceSweepsMatchBulletsBitForBit) {
   for (const TrialProtocol& protocol : {ShakeProtocol(), Gravity6Protocol()}) {
     TrialRequest r = CylinderRequest(protocol);

@@ -9,6 +9,7 @@
 
 #include "server/common/check.h"
 #include "server/sim/detail/contact_materials.h"
+#include "server/sim/detail/joint_constraints.h"
 #include "server/sim/sim_hand.h"
 
 namespace graspd::sim {
@@ -44,8 +45,7 @@ SpreadDrive MakeSpreadDrive(BodyJoint f1_knuckle, BodyJoint f2_knuckle, double i
                             const hand::JointLimits& limits, double spread_impulse,
                             double hold_impulse, double coupling_erp) {
   SpreadDrive drive;
-  drive.motor = std::make_unique<btMultiBodyJointMotor>(f1_knuckle.body, f1_knuckle.link, 0.0,
-                                                        spread_impulse);
+  drive.motor = std::make_unique<JointMotor>(f1_knuckle.body, f1_knuckle.link, 0.0, spread_impulse);
   drive.motor->setPositionTarget(initial_spread_rad, 1.0);
   drive.motor->setVelocityTarget(0.0, 1.0);
   drive.motor->setErp(kSpreadServoErp);
@@ -58,9 +58,9 @@ SpreadDrive MakeSpreadDrive(BodyJoint f1_knuckle, BodyJoint f2_knuckle, double i
   drive.mirror = {mirror.get(), f2_knuckle, f1_knuckle, -1.0};
   drive.constraints.push_back(std::move(mirror));
   for (const BodyJoint& knuckle : {f1_knuckle, f2_knuckle}) {
-    auto limit = std::make_unique<btMultiBodyJointLimitConstraint>(
-        knuckle.body, knuckle.link, limits.spread_lower - kLimitSlack,
-        limits.spread_upper + kLimitSlack);
+    auto limit =
+        std::make_unique<JointLimit>(knuckle.body, knuckle.link, limits.spread_lower - kLimitSlack,
+                                     limits.spread_upper + kLimitSlack);
     limit->setMaxAppliedImpulse(hold_impulse);
     drive.constraints.push_back(std::move(limit));
   }
@@ -273,11 +273,11 @@ HandRig::HandRig(const SimHand& hand, const HandDriveSettings& drive, const Solv
     f.proximal = static_cast<int>(chain.size()) - 2;  // each chain ends proximal, distal
     f.distal = f.proximal + 1;
     // At rest the worm holds the finger (velocity 0 up to hold_torque_nm).
-    f.proximal_motor = Add(std::make_unique<btMultiBodyJointMotor>(f.body, f.proximal, 0.0,
-                                                                   drive_.hold_torque_nm * h_));
+    f.proximal_motor =
+        Add(std::make_unique<JointMotor>(f.body, f.proximal, 0.0, drive_.hold_torque_nm * h_));
     // The distal motor drives J3 after breakaway only; until then it stays out of the world (a
     // row with no impulse still costs the solver its setup, an articulated-body pass per step).
-    f.distal_motor = Add(std::make_unique<btMultiBodyJointMotor>(f.body, f.distal, 0.0, 0.0),
+    f.distal_motor = Add(std::make_unique<JointMotor>(f.body, f.distal, 0.0, 0.0),
                          /*in_world=*/false);
     auto coupling = std::make_unique<btMultiBodyGearConstraint>(
         f.body, f.distal, f.body, f.proximal, btVector3(0, 0, 0), btVector3(0, 0, 0),
@@ -286,11 +286,11 @@ HandRig::HandRig(const SimHand& hand, const HandDriveSettings& drive, const Solv
     coupling->setErp(coupling_erp);
     coupling->setMaxAppliedImpulse(hold);
     f.coupling = Add(std::move(coupling));
-    f.proximal_limit = Add(std::make_unique<btMultiBodyJointLimitConstraint>(
-        f.body, f.proximal, limits.proximal_lower - kLimitSlack,
-        limits.proximal_upper + kLimitSlack));
+    f.proximal_limit =
+        Add(std::make_unique<JointLimit>(f.body, f.proximal, limits.proximal_lower - kLimitSlack,
+                                         limits.proximal_upper + kLimitSlack));
     f.proximal_limit->setMaxAppliedImpulse(hold);
-    f.distal_limit = Add(std::make_unique<btMultiBodyJointLimitConstraint>(
+    f.distal_limit = Add(std::make_unique<JointLimit>(
         f.body, f.distal, limits.distal_lower - kLimitSlack, limits.distal_upper + kLimitSlack));
     f.distal_limit->setMaxAppliedImpulse(hold);
     // The self-locking worm (Ratchet): a lower bound that follows the driven joint up, with no
@@ -298,8 +298,7 @@ HandRig::HandRig(const SimHand& hand, const HandDriveSettings& drive, const Solv
     for (const auto& [lock, link, lower] :
          {std::tuple{&f.proximal_lock, f.proximal, limits.proximal_lower},
           std::tuple{&f.distal_lock, f.distal, limits.distal_lower}}) {
-      *lock = Add(std::make_unique<btMultiBodyJointLimitConstraint>(
-          f.body, link, lower - kWormBacklash, kNoUpperBound));
+      *lock = Add(std::make_unique<JointLimit>(f.body, link, lower - kWormBacklash, kNoUpperBound));
       (*lock)->setMaxAppliedImpulse(drive_.lock_torque_nm * h_);
     }
   }

@@ -397,13 +397,9 @@ void JointSpaceSolver::ConvertHandContact(btPersistentManifold& manifold,
 void JointSpaceSolver::convertContacts(btPersistentManifold** manifolds, int num_manifolds,
                                        const btContactSolverInfo& info) {
   responses_.clear();  // H^-1 belongs to this solve's joint state
-  if (code_ == Code::kBulletRows) {
-    btMultiBodyConstraintSolver::convertContacts(manifolds, num_manifolds, info);
-    return;
-  }
   for (int i = 0; i < num_manifolds; ++i) {
     btPersistentManifold& manifold = *manifolds[i];
-    if (FastPathApplies(manifold, info)) {
+    if (code_ == Code::kGraspd && FastPathApplies(manifold, info)) {
       ConvertHandContact(manifold, info);
     } else if (btMultiBodyLinkCollider::upcast(manifold.getBody0()) == nullptr &&
                btMultiBodyLinkCollider::upcast(manifold.getBody1()) == nullptr) {
@@ -413,8 +409,8 @@ void JointSpaceSolver::convertContacts(btPersistentManifold** manifolds, int num
     }
   }
   // The joint rows (motors, limits, gears) and their warm start, after the contacts as in
-  // Bullet: its own code, given no manifolds.
-  btMultiBodyConstraintSolver::convertContacts(nullptr, 0, info);
+  // Bullet.
+  ConvertJointRows(info);
 }
 
 }  // namespace graspd::sim::detail

@@ -1,10 +1,12 @@
 // graspd/server/sim/detail/joint_space_solver.h: Bullet's multibody solver, its contact rows and
 // its PGS sweeps worked in the joint space of multibodies whose base impulses do not move.
 //
-// Two parts. The contact rows (joint_space_contacts.cpp, which says why) take each row's joint
+// Three parts. The contact rows (joint_space_contacts.cpp, which says why) take each row's joint
 // response from the inverse joint-space mass matrix instead of an articulated-body pass per
-// row; they equal Bullet's up to rounding. The sweeps (below and joint_space_solver.cpp) skip
-// the base entries of every row; on the same rows they are bit-identical to Bullet's.
+// row; they equal Bullet's up to rounding. The joint rows of motors and limits
+// (joint_space_joint_rows.cpp) take theirs from the same matrix, bit-identical to Bullet's. The
+// sweeps (below and joint_space_solver.cpp) skip the base entries of every row; on the same
+// rows they are bit-identical to Bullet's.
 //
 // Internal to server/sim (includes Bullet). Why. Bullet's btMultiBodyConstraintSolver gives every
 // multibody row 6 + n entries (the base's 6 velocities, then its n joints') and each sweep of each
@@ -46,15 +48,16 @@ namespace graspd::sim::detail {
 class JointSpaceSolver : public btMultiBodyConstraintSolver {
  public:
   enum class Code {
-    kGraspd,      // graspd's contact rows (joint_space_contacts.cpp) and sweeps
-    kBulletRows,  // Bullet's contact rows and cone clipping in graspd's sweeps: bit-identical
-                  // to Bullet
+    kGraspd,      // graspd's contact rows (joint_space_contacts.cpp), joint rows and sweeps
+    kBulletRows,  // Bullet's contact rows and cone clipping, graspd's joint rows (which are
+                  // bit-identical to Bullet's) and sweeps: bit-identical to Bullet
   };
   explicit JointSpaceSolver(Code code = Code::kGraspd);
   ~JointSpaceSolver() override;
 
  protected:
-  // The contact rows (joint_space_contacts.cpp), then the joint rows by Bullet's code.
+  // The contact rows (joint_space_contacts.cpp), then the joint rows
+  // (joint_space_joint_rows.cpp).
   void convertContacts(btPersistentManifold** manifolds, int num_manifolds,
                        const btContactSolverInfo& info) override;
   // Bullet's setup, then each row's two sides found once for the step's sweeps.
@@ -96,6 +99,15 @@ class JointSpaceSolver : public btMultiBodyConstraintSolver {
                      const btVector3& direction, bool angular, btScalar& relative_velocity,
                      const btContactSolverInfo& info);
   void AllocateRowSide(btMultiBody* body, int& velocity_index, int& jacobian_index);
+  // Joint rows (joint_space_joint_rows.cpp): the motors' and limits' rows on fast-path bodies
+  // from H^-1, the others by Bullet's code, then Bullet's warm start of them all.
+  void ConvertJointRows(const btContactSolverInfo& info);
+  bool CreateJointRows(btMultiBodyConstraint& c, const btContactSolverInfo& info);
+  btScalar FillJointRow(btMultiBodySolverConstraint& row, btMultiBodyConstraint& c, int row_index,
+                        btScalar lower, btScalar upper, btScalar desired_velocity,
+                        const btContactSolverInfo& info);
+  void FillJointSide(btMultiBody* body, const btScalar* jacobian, const btScalar* h_inv,
+                     int& velocity_index, int& jacobian_index);
   void FillRowSide(const ContactSide& side, const btVector3& direction, bool angular,
                    int jacobian_index);
   const btScalar* InverseMass(btMultiBody* body);  // H^-1, found once per body per solve
