@@ -4,6 +4,7 @@
 // fused multiply-adds, and the bit-identity with its solver needs the same roundings here.
 #include "server/sim/detail/joint_space_solver.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -20,7 +21,7 @@ struct Side {
   const btScalar* jacobian = nullptr;   // the row's entries for this side
   const btScalar* response = nullptr;   // its velocity change per unit impulse
   btScalar* accumulated = nullptr;      // the solver's velocity change of the body so far
-  btScalar* body_delta = nullptr;       // the multibody's own copy of it
+  btScalar* body_delta = nullptr;       // the multibody's own copy of it (see CopyBodyDeltas)
 };
 
 // Entries 0-5 of a multibody's rows are its base's velocities, which impulses do not change
@@ -61,10 +62,8 @@ btScalar RowVelocity(const Side& s, const btVector3& normal, const btVector3& r_
 void ApplyImpulse(const Side& s, const btVector3& normal, const btVector3& angular,
                   btScalar impulse) {
   if (s.body != nullptr) {
-    for (int i = s.first; i < s.end; ++i) {
+    for (int i = s.first; i < s.end; ++i)
       s.accumulated[i] += s.response[i] * impulse;
-      s.body_delta[i] += s.response[i] * impulse;
-    }
   } else if (s.solver_body != nullptr) {
     s.solver_body->internalApplyImpulse(normal * s.solver_body->internalGetInvMass(), angular,
                                         impulse);
@@ -170,6 +169,34 @@ btScalar ResolveCone(const Row& r1, const Row& r2, bool bullets_trigonometry) {
 
 struct JointSpaceSolver::Rows {
   std::vector<Row> non_contact, normal, spinning, rolling, lateral;
+  // One side per multibody the rows touch, for CopyBodyDeltas.
+  std::vector<Side> bodies;
+
+  void CollectBodies() {
+    bodies.clear();
+    for (const std::vector<Row>* kind : {&non_contact, &normal, &spinning, &rolling, &lateral}) {
+      for (const Row& row : *kind) {
+        for (const Side* side : {&row.a, &row.b}) {
+          if (side->body == nullptr) continue;
+          const bool known = std::any_of(bodies.begin(), bodies.end(),
+                                         [&](const Side& b) { return b.body == side->body; });
+          if (!known) bodies.push_back(*side);
+        }
+      }
+    }
+  }
+
+  // Bullet adds every velocity change to two copies, the solver's (read by the sweeps) and the
+  // multibody's own (applied to its velocities after the solve): the same increments in the same
+  // order, both from zero (the multibody's is cleared after each step, the solver's allocated
+  // cleared). The sweeps add to the solver's copy only, and the multibody's is set from it once,
+  // here: the same numbers with half the writes of the sweeps' inner loop.
+  void CopyBodyDeltas() const {
+    for (const Side& side : bodies) {
+      for (int i = side.first; i < side.end; ++i)
+        side.body_delta[i] = side.accumulated[i];
+    }
+  }
 };
 
 JointSpaceSolver::JointSpaceSolver(Code code) : code_(code), rows_(std::make_unique<Rows>()) {}
@@ -208,7 +235,14 @@ btScalar JointSpaceSolver::solveGroupCacheFriendlySetup(
   collect(m_multiBodySpinningFrictionContactConstraints, rows_->spinning);
   collect(m_multiBodyTorsionalFrictionContactConstraints, rows_->rolling);
   collect(m_multiBodyFrictionContactConstraints, rows_->lateral);
+  rows_->CollectBodies();
   return result;
+}
+
+btScalar JointSpaceSolver::solveGroupCacheFriendlyFinish(btCollisionObject** bodies, int num_bodies,
+                                                         const btContactSolverInfo& info) {
+  rows_->CopyBodyDeltas();
+  return btMultiBodyConstraintSolver::solveGroupCacheFriendlyFinish(bodies, num_bodies, info);
 }
 
 btScalar JointSpaceSolver::solveSingleIteration(int iteration, btCollisionObject** bodies,

@@ -17,11 +17,15 @@
 // base of a fixed, static or kinematic base, so those entries of every row's response stay 0 and
 // so do the accumulated changes. Skipping them adds and multiplies exact zeros less, so the
 // result is bit-identical to Bullet's (tests/sim/trial_robustness_test.cpp runs the same
-// trials through both and compares every sample). Measured with bench/sim/sim_bench, builds
+// trials through both and compares every sample). Of the two updates, the sweeps make the
+// solver's only and copy it to the multibody's once at the end (Rows::CopyBodyDeltas): both get
+// the same increments from zero, so they are equal. Measured with bench/sim/sim_bench, builds
 // alternated twice in one session, cylinder lift at 240 Hz: Bullet 36.1-36.2 trials/s (44.3 us
 // per step); these sweeps 40.0-41.8 (38.5-40.2 us); and these rows 44.2-45.6 (35.4-36.4 us);
 // with the cone clipped by length 45.4-45.8; with one Jacobian walk per contact point
-// 50.2-50.4 (31.9-32.1 us, the machine busy). The mustard bottle, whose time goes to
+// 50.2-50.4 (31.9-32.1 us, the machine busy). Later, another session: with eps1 from the nearest
+// facet (metrics) 56.1-56.7; with the joint rows from H^-1 58.5-58.6; with one copy of the
+// velocity changes 61.8-63.2 (25.5-26.0 us). The mustard bottle, whose time goes to
 // collision, 45.2-45.9 -> 48.7-50.2 -> 50.2-51.0 -> 53.7-54.0. The
 // sweeps stay latency-bound (each row waits on the last one's velocity changes), so the
 // remaining cost per row is mostly its dependency chain, not the entries it reads.
@@ -66,6 +70,10 @@ class JointSpaceSolver : public btMultiBodyConstraintSolver {
                                         btTypedConstraint** constraints, int num_constraints,
                                         const btContactSolverInfo& info,
                                         btIDebugDraw* debug) override;
+  // The multibodies' own velocity changes from the solver's (Rows::CopyBodyDeltas), then
+  // Bullet's finish.
+  btScalar solveGroupCacheFriendlyFinish(btCollisionObject** bodies, int num_bodies,
+                                         const btContactSolverInfo& info) override;
   btScalar solveSingleIteration(int iteration, btCollisionObject** bodies, int num_bodies,
                                 btPersistentManifold** manifolds, int num_manifolds,
                                 btTypedConstraint** constraints, int num_constraints,
