@@ -37,13 +37,20 @@ TEST(CampaignScale, SurvivesOneOfThreeServersKilled) {
   pid_t client =
       SpawnGraspctl(dir, CampaignArgs(dir, {"--server", servers, "--jobs", std::to_string(kJobs)}));
   ASSERT_TRUE(WaitForDone(db, 6, 120.0)) << ReadText(dir.File("stderr.txt"));
+  // b freezes first: the calls it holds, and those round robin still hands it, hang. Six more
+  // items done elsewhere mean new calls went out after the freeze (a job sends its next call
+  // as soon as it has recorded one), and round robin gives every third to b; so b is killed
+  // holding calls. (Killed at a random moment it could be between calls, with nothing to retry.)
+  ASSERT_EQ(kill(b->pid(), SIGSTOP), 0);
+  // Items that b finished before it stopped.
+  const std::int64_t b_done_at_stop = ItemsPerEndpoint(db)[EndpointOf(*b)];
+  const std::int64_t done_at_stop = DoneItems(db);
+  ASSERT_TRUE(WaitForDone(db, static_cast<int>(done_at_stop) + 6, 120.0))
+      << ReadText(dir.File("stderr.txt"));
   kill(b->pid(), SIGKILL);
-  // Items that b finished before it died.
-  const std::int64_t b_done_at_kill = ItemsPerEndpoint(db)[EndpointOf(*b)];
-  const std::int64_t done_at_kill = DoneItems(db);
   Result result = FinishGraspctl(dir, client);
   ASSERT_EQ(result.exit_code, 0) << result.err;
-  EXPECT_LT(done_at_kill, kItems) << "the campaign finished before the kill";
+  EXPECT_LT(done_at_stop + 6, kItems) << "the campaign finished before the kill";
 
   // Every item exactly once, with all its trials.
   EXPECT_EQ(DoneItems(db), kItems);
@@ -64,14 +71,14 @@ TEST(CampaignScale, SurvivesOneOfThreeServersKilled) {
     total += items;
   }
   EXPECT_EQ(total, kItems);
-  // b can gain only items whose whole stream it had sent before dying and that graspctl was
+  // b can gain only items whose whole stream it had sent before stopping and that graspctl was
   // still recording when the count above was read: at most one per job.
-  EXPECT_GE(per_endpoint[EndpointOf(*b)], b_done_at_kill);
-  EXPECT_LE(per_endpoint[EndpointOf(*b)], b_done_at_kill + kJobs) << "a dead server kept working";
+  EXPECT_GE(per_endpoint[EndpointOf(*b)], b_done_at_stop);
+  EXPECT_LE(per_endpoint[EndpointOf(*b)], b_done_at_stop + kJobs)
+      << "a stopped server kept working";
   EXPECT_GT(per_endpoint[EndpointOf(*a)], 0);
   EXPECT_GT(per_endpoint[EndpointOf(*c)], 0);
-  EXPECT_EQ(per_endpoint[EndpointOf(*a)] + per_endpoint[EndpointOf(*c)], kItems - b_done_at_kill);
-  // The retries after the kill went to the survivors: some item needed more than one call.
+  // The calls b held when it died were retried on the survivors.
   EXPECT_GT(Count(db, "SELECT COUNT(*) FROM work_items WHERE attempts > 1"), 0) << result.err;
 }
 
