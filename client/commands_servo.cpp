@@ -131,7 +131,7 @@ void PrintFrame(const v1::ServoFrameResult& f) {
   j["t_s"] = f.timestamp_s();
   j["status"] = v1::FrameStatus_Name(f.status());
   if (!f.message().empty()) j["message"] = f.message();
-  if (f.status() == v1::FRAME_STATUS_OK) j["X_W_O"] = PoseJson(f.object_pose_in_world());
+  if (f.has_object_pose_in_world()) j["X_W_O"] = PoseJson(f.object_pose_in_world());
   j["residual_px"] = f.residual_px();
   if (!f.chosen_style().empty()) {
     j["chosen_style"] = f.chosen_style();

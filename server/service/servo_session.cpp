@@ -78,33 +78,38 @@ absl::StatusOr<ServoFrameReport> SimulatedServo::Step() {
     in.dt_s = world_->control_period_s();
     in.options = options_;
     absl::StatusOr<plugin::ControlOutput> out = controller_.Step(in);
-    if (!out.ok()) return out.status();
-    if (out->chosen_target < 0 || out->chosen_target >= static_cast<int>(targets_.size())) {
-      return absl::InternalError(Cat("controller ", controller_.info().name, " chose target ",
-                                     out->chosen_target, " of ", targets_.size()));
+    if (!out.ok()) {
+      report.control_error = std::string(out.status().message());
+    } else if (out->chosen_target < 0 || out->chosen_target >= static_cast<int>(targets_.size())) {
+      report.control_error = Cat("controller ", controller_.info().name, " chose target ",
+                                 out->chosen_target, " of ", targets_.size());
+    } else {
+      const plugin::ControllerTarget& target =
+          targets_[static_cast<std::size_t>(out->chosen_target)];
+      report.controlled = true;
+      report.chosen_target = out->chosen_target;
+      report.style = target.style;
+      report.pose_error = out->pose_error;
+      report.desired = out->joints_desired;
+      report.velocity_rad_s = out->joint_velocity_rad_s;
+      report.note = out->note;
+      const Eigen::Isometry3d X_WG = report.pose.X_WO * target.M_HO.Reverse().ToIsometry();
+      // A guarded approach: once the palm touches the object the arm stops (its force sensor
+      // would say so); the fingers go on closing.
+      const bool palm_blocked =
+          before.link_touching[static_cast<std::size_t>(sim::HandLink::kPalm)];
+      command.X_WH = palm_blocked
+                         ? before.X_WH
+                         : sim::NextPalmPose(before.X_WH, X_WG, in.dt_s, settings_.approach);
+      command.spread_rad = out->joints_desired.spread_rad;
+      command.proximal_speed_rad_s = out->joint_velocity_rad_s.proximal_rad;
+      // Closed: the arm has stopped (at the goal or on contact) and either the pose matches the
+      // target or the hand holds the object with enough links (a squeeze can push the object off
+      // its fixture by a few millimetres, and eq. 59 then waits).
+      at_goal = (palm_blocked || sim::PalmDistance(command.X_WH, X_WG) <= settings_.done_palm_m) &&
+                (out->pose_error <= settings_.done_error ||
+                 before.contact_links >= settings_.done_contact_links);
     }
-    const plugin::ControllerTarget& target = targets_[static_cast<std::size_t>(out->chosen_target)];
-    report.controlled = true;
-    report.chosen_target = out->chosen_target;
-    report.style = target.style;
-    report.pose_error = out->pose_error;
-    report.desired = out->joints_desired;
-    report.velocity_rad_s = out->joint_velocity_rad_s;
-    report.note = out->note;
-    const Eigen::Isometry3d X_WG = report.pose.X_WO * target.M_HO.Reverse().ToIsometry();
-    // A guarded approach: once the palm touches the object the arm stops (its force sensor
-    // would say so); the fingers go on closing.
-    const bool palm_blocked = before.link_touching[static_cast<std::size_t>(sim::HandLink::kPalm)];
-    command.X_WH = palm_blocked ? before.X_WH
-                                : sim::NextPalmPose(before.X_WH, X_WG, in.dt_s, settings_.approach);
-    command.spread_rad = out->joints_desired.spread_rad;
-    command.proximal_speed_rad_s = out->joint_velocity_rad_s.proximal_rad;
-    // Closed: the arm has stopped (at the goal or on contact) and either the pose matches the
-    // target or the hand holds the object with enough links (a squeeze can push the object off
-    // its fixture by a few millimetres, and eq. 59 then waits).
-    at_goal = (palm_blocked || sim::PalmDistance(command.X_WH, X_WG) <= settings_.done_palm_m) &&
-              (out->pose_error <= settings_.done_error ||
-               before.contact_links >= settings_.done_contact_links);
   }
   report.X_WH_command = command.X_WH;
   last_command_ = command;

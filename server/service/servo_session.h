@@ -48,7 +48,8 @@ struct ServoLoopSettings {
 struct ServoFrameReport {
   int frame = 0;
   sim::PoseReading pose;    // what the controller saw
-  bool controlled = false;  // false when the estimate failed and the hand held still
+  bool controlled = false;  // false when the estimate or the controller failed: the hand held still
+  std::string control_error;  // why the controller gave no command (empty: it gave one)
   int chosen_target = -1;
   std::string style;
   double pose_error = 0.0;  // eps
@@ -67,8 +68,9 @@ class SimulatedServo {
                  plugin::ControllerHandle controller, plugin::OptionValues options,
                  std::unique_ptr<sim::PoseSource> source, const ServoLoopSettings& settings = {});
 
-  // One frame. Internal naming the plugin if the controller fails; FailedPrecondition after
-  // Finish.
+  // One frame. A controller that fails (an error, or a target that does not exist) leaves the
+  // hand holding still for the frame, as a failed estimate does, and says why in
+  // control_error; the loop goes on to its frame budget. FailedPrecondition after Finish.
   absl::StatusOr<ServoFrameReport> Step();
   bool done() const { return done_; }
   int frames() const { return frame_; }

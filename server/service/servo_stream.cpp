@@ -336,13 +336,15 @@ v1::ServoFrameResult ServoStream::SimulatedFrame(const v1::ServoFrame& frame,
     return result;
   }
   absl::StatusOr<ServoFrameReport> r = servo_->Step();
-  if (!r.ok()) {
-    result.set_status(v1::FRAME_STATUS_UNSPECIFIED);
+  if (!r.ok()) {  // the loop has finished
+    result.set_status(v1::FRAME_STATUS_AFTER_END);
     result.set_message(std::string(r.status().message()));
     return result;
   }
   if (r->pose.ok) {
-    result.set_status(v1::FRAME_STATUS_OK);
+    result.set_status(r->control_error.empty() ? v1::FRAME_STATUS_OK
+                                               : v1::FRAME_STATUS_CONTROL_FAILED);
+    result.set_message(r->control_error);
     *result.mutable_object_pose_in_world() = ToProto(r->pose.X_WO);
     result.set_residual_px(r->pose.residual);
   } else {
@@ -454,7 +456,10 @@ void ServoStream::Control(const v1::ServoFrame& frame, const HandAtFrame& hand,
   absl::StatusOr<plugin::ControlOutput> out = controller_->Step(in);
   if (!out.ok() || out->chosen_target < 0 ||
       out->chosen_target >= static_cast<int>(targets_.size())) {
-    result.set_message(out.ok() ? "the controller chose no valid target"
+    // The pose stands (object_pose_in_world is set); there is no command for this frame.
+    result.set_status(v1::FRAME_STATUS_CONTROL_FAILED);
+    result.set_message(out.ok() ? Cat("controller ", controller_->info().name, " chose target ",
+                                      out->chosen_target, " of ", targets_.size())
                                 : std::string(out.status().message()));
     return;
   }

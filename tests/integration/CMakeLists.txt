@@ -79,12 +79,15 @@ find_package(ZLIB REQUIRED)
 graspd_test(integration_servo_test SOURCES servo_test.cpp DEPS graspd_client graspd_proto Eigen3::Eigen
             ZLIB::ZLIB LABELS integration)
 target_compile_definitions(integration_servo_test PRIVATE GRASPD_BINARY="$<TARGET_FILE:graspd>"
-                           PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins")
-add_dependencies(integration_servo_test graspd graspd_all_plugins)
+                           PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins"
+                           FAILING_CONTROLLER="$<TARGET_FILE:test_failing_controller>")
+add_dependencies(integration_servo_test graspd graspd_all_plugins test_failing_controller)
 # graspctl servo DIR on a stream recorded with server/vision's writer.
 graspd_test(integration_servo_client_test SOURCES servo_client_test.cpp
             DEPS graspd_client graspd_vision Eigen3::Eigen LABELS integration)
 target_compile_definitions(integration_servo_client_test PRIVATE
                            GRASPD_BINARY="$<TARGET_FILE:graspd>" GRASPCTL="$<TARGET_FILE:graspctl>"
-                           PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins")
-add_dependencies(integration_servo_client_test graspd graspctl graspd_all_plugins)
+                           PLUGIN_DIR="${CMAKE_BINARY_DIR}/plugins"
+                           FAILING_CONTROLLER="$<TARGET_FILE:test_failing_controller>")
+add_dependencies(integration_servo_client_test graspd graspctl graspd_all_plugins
+                 test_failing_controller)

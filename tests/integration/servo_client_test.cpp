@@ -90,5 +90,47 @@ TEST(ServoClient, StreamsARecordedFolderAsJsonLines) {
   fs::remove_all(dir);
 }
 
+// A controller that fails on its first two steps (tests/plugin/test_plugins/
+// failing_controller.cpp): those frames say FRAME_STATUS_CONTROL_FAILED and why, and still carry
+// the estimate; the later ones are OK, and the end counts only those.
+TEST(ServoClient, ControllerFailuresAreNotOk) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("graspd_servo_failing_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  const std::vector<vision::PoseRecord> truth = RecordStream(dir / "stream");
+  const fs::path plugins = dir / "plugins";
+  fs::create_directories(plugins);
+  for (const fs::directory_entry& e : fs::directory_iterator(PLUGIN_DIR)) {
+    if (e.path().extension() == ".so") fs::create_symlink(e.path(), plugins / e.path().filename());
+  }
+  fs::create_symlink(FAILING_CONTROLLER, plugins / fs::path(FAILING_CONTROLLER).filename());
+  client::LocalServerOptions options;
+  options.binary = GRASPD_BINARY;
+  options.extra_args = {"--plugin-dir", plugins.string(), "--workers", "1"};
+  client::LocalServer server(options);
+  const std::string command = std::string(GRASPCTL) + " --server " + server.address() + " servo " +
+                              (dir / "stream").string() +
+                              " --style graspd.style.base_plane"
+                              " --controller graspd.test.failing_controller";
+  FILE* out = popen(command.c_str(), "r");
+  ASSERT_NE(out, nullptr);
+  std::vector<nlohmann::json> lines;
+  char buffer[1 << 16];
+  while (std::fgets(buffer, sizeof(buffer), out) != nullptr)
+    lines.push_back(nlohmann::json::parse(buffer));
+  pclose(out);
+  fs::remove_all(dir);
+  ASSERT_EQ(lines.size(), static_cast<std::size_t>(kFrames + 1));
+  for (int i = 0; i < kFrames; ++i) {
+    const nlohmann::json& j = lines[static_cast<std::size_t>(i)];
+    EXPECT_EQ(j["status"], i < 2 ? "FRAME_STATUS_CONTROL_FAILED" : "FRAME_STATUS_OK") << j.dump();
+    EXPECT_TRUE(j.contains("X_W_O")) << j.dump();
+    EXPECT_EQ(j.contains("chosen_style"), i >= 2) << j.dump();
+  }
+  EXPECT_NE(lines[0]["message"].get<std::string>().find("lost its sensor"), std::string::npos);
+  EXPECT_NE(lines[1]["message"].get<std::string>().find("chose target"), std::string::npos);
+  EXPECT_EQ(lines.back()["end"]["frames_ok"], kFrames - 2);
+}
+
 }  // namespace
 }  // namespace graspd

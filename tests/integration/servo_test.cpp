@@ -2,12 +2,14 @@
 // free loopback port with the build's plugins, driven with the generated C++ stubs.
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <zlib.h>
 
 #include <Eigen/Geometry>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <memory>
@@ -529,6 +531,63 @@ TEST(ServoImages, HugePngHeaderIsRefusedBeforeDecoding) {
               before_kb, after_kb);
   ASSERT_GT(before_kb, 0);
   EXPECT_LT(after_kb - before_kb, 100 * 1024) << "the server allocated for the declared size";
+}
+
+// A controller that fails gives frames CONTROL_FAILED, not OK: the pose and the truth are still
+// reported, the hand holds still (no command), the message says why, and the stream goes on;
+// the frame after the failures is OK again. (Its first Step throws, its second chooses a target
+// that does not exist: tests/plugin/test_plugins/failing_controller.cpp.)
+TEST(ServoController, FailuresAreReportedPerFrameAndTheStreamGoesOn) {
+  namespace fs = std::filesystem;
+  const fs::path dir =
+      fs::temp_directory_path() / ("graspd_servo_plugins_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  for (const fs::directory_entry& e : fs::directory_iterator(kPlugins)) {
+    if (e.path().extension() == ".so") fs::create_symlink(e.path(), dir / e.path().filename());
+  }
+  fs::create_symlink(FAILING_CONTROLLER, dir / fs::path(FAILING_CONTROLLER).filename());
+  client::LocalServerOptions options;
+  options.binary = kGraspd;
+  options.extra_args = {"--plugin-dir", dir.string(), "--workers", "1"};
+  client::LocalServer server(options);
+
+  v1::ServoSetup setup = BlockSetup();
+  PresentObject(server.address(), setup);
+  setup.mutable_simulated()->set_use_truth(true);
+  setup.mutable_controller()->set_plugin("graspd.test.failing_controller");
+  auto stub = v1::ServoService::NewStub(
+      grpc::CreateChannel(server.address(), grpc::InsecureChannelCredentials()));
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(120));
+  auto stream = stub->Servo(&context);
+  ASSERT_TRUE(stream->Write(SetupRequest(setup)));
+  std::vector<v1::ServoFrameResult> frames;
+  for (int i = 0; i < 3; ++i) {
+    v1::ServoResponse response;
+    ASSERT_TRUE(stream->Write(Step()) && stream->Read(&response) && response.has_frame()) << i;
+    frames.push_back(response.frame());
+  }
+  stream->WritesDone();
+  v1::ServoResponse response;
+  while (stream->Read(&response)) {
+  }
+  EXPECT_TRUE(stream->Finish().ok());
+  fs::remove_all(dir);
+
+  EXPECT_EQ(frames[0].status(), v1::FRAME_STATUS_CONTROL_FAILED);
+  EXPECT_NE(frames[0].message().find("lost its sensor"), std::string::npos) << frames[0].message();
+  EXPECT_EQ(frames[1].status(), v1::FRAME_STATUS_CONTROL_FAILED);
+  EXPECT_NE(frames[1].message().find("chose target"), std::string::npos) << frames[1].message();
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_TRUE(frames[i].has_object_pose_in_world()) << i;
+    EXPECT_TRUE(frames[i].has_true_object_pose_in_world()) << i;
+    EXPECT_TRUE(frames[i].chosen_style().empty()) << i;  // no command
+    EXPECT_FALSE(frames[i].has_desired_joints()) << i;
+  }
+  EXPECT_EQ(frames[2].status(), v1::FRAME_STATUS_OK) << frames[2].message();
+  EXPECT_TRUE(frames[2].has_desired_joints());
+  EXPECT_EQ(frames[2].frame(), 2);
 }
 
 // A frame before any setup is INVALID_ARGUMENT.

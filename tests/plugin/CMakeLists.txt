@@ -6,6 +6,10 @@ set(_bad "${CMAKE_CURRENT_BINARY_DIR}/plugins_bad")
 graspd_plugin_module(test_good_style SOURCES test_plugins/good_style.cpp OUTPUT_DIRECTORY ${_good})
 graspd_plugin_module(test_good_controller SOURCES test_plugins/good_controller.cpp
                      OUTPUT_DIRECTORY ${_good})
+# Not in plugins_good (the registry test counts those): tests/integration/servo_test.cpp puts it
+# beside the build's plugins in a directory of its own.
+graspd_plugin_module(test_failing_controller SOURCES test_plugins/failing_controller.cpp
+                     OUTPUT_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/plugins_servo")
 graspd_plugin_module(test_throws_in_plan SOURCES test_plugins/throwing_style.cpp
                      OUTPUT_DIRECTORY ${_good})
 target_compile_definitions(test_throws_in_plan PRIVATE PLUGIN_NAME="graspd.test.throws_in_plan")
