@@ -17,6 +17,9 @@ Image MakeImage(int width, int height, int channels, std::uint8_t fill) {
   GRASPD_CHECK_ARG(
       width >= 1 && width <= kMaxImageSide && height >= 1 && height <= kMaxImageSide,
       Cat("MakeImage size ", width, "x", height, ": must be in [1, ", kMaxImageSide, "]"));
+  GRASPD_CHECK_ARG(
+      std::int64_t{width} * height <= kMaxImagePixels,
+      Cat("MakeImage size ", width, "x", height, ": at most ", kMaxImagePixels, " pixels"));
   GRASPD_CHECK_ARG(channels == 1 || channels == 3,
                    Cat("MakeImage channels = ", channels, ": must be 1 or 3"));
   Image image;
@@ -31,11 +34,17 @@ Image MakeImage(int width, int height, int channels, std::uint8_t fill) {
 
 namespace {
 
-// Each side in [1, kMaxImageSide], for a decoded image and for an encoded one's header alike.
+// Each side in [1, kMaxImageSide] and the area at most kMaxImagePixels, for a decoded image and
+// for an encoded one's header alike.
 absl::Status CheckImageSides(int width, int height, std::string_view field) {
   if (width < 1 || width > kMaxImageSide || height < 1 || height > kMaxImageSide) {
     return absl::InvalidArgumentError(Cat(field, " size ", width, "x", height,
                                           ": each side must be in [1, ", kMaxImageSide, "]"));
+  }
+  if (std::int64_t{width} * height > kMaxImagePixels) {
+    return absl::InvalidArgumentError(Cat(field, " size ", width, "x", height, ": ",
+                                          std::int64_t{width} * height, " pixels, at most ",
+                                          kMaxImagePixels, " (4096 x 4096)"));
   }
   return absl::OkStatus();
 }

@@ -43,14 +43,20 @@ struct Image {
   std::uint8_t& at(int x, int y, int c = 0) { return data[index(x, y, c)]; }
 };
 
-// Largest side accepted from outside input (pixels): keeps a hostile header from allocating.
+// Largest side, and largest area, accepted from outside input (pixels): they keep a hostile
+// header or calibration from allocating. 16384 px admits wide strips; 4096 x 4096 px (16.8 MP,
+// 50 MB as BGR) is above any stereo camera a grasping rig uses, where 16384 x 16384 px would be
+// 805 MB per image, two per frame.
 inline constexpr int kMaxImageSide = 16384;
+inline constexpr std::int64_t kMaxImagePixels = std::int64_t{4096} * 4096;
 
 // A width x height image with every byte set to `fill`.
-// @throws std::invalid_argument if a size is outside [1, kMaxImageSide] or channels not 1 or 3.
+// @throws std::invalid_argument if a size is outside [1, kMaxImageSide], the area above
+// kMaxImagePixels, or channels not 1 or 3.
 Image MakeImage(int width, int height, int channels, std::uint8_t fill = 0);
 
-// OK iff sizes are in [1, kMaxImageSide], channels is 1 or 3 and data.size() matches.
+// OK iff sizes are in [1, kMaxImageSide], the area at most kMaxImagePixels, channels is 1 or 3
+// and data.size() matches.
 // `field` names the image in the message (e.g. "frame 3 left").
 absl::Status ValidateImage(const Image& image, std::string_view field = "image");
 
@@ -72,8 +78,9 @@ absl::StatusOr<EncodedImageSize> ReadEncodedImageSize(std::string_view bytes,
                                                       std::string_view field = "image");
 
 // PNG or JPEG bytes (8-bit grey, BGR or BGRA; alpha is dropped) to an Image.
-// InvalidArgument if the bytes are empty, not a PNG/JPEG, declare a side above kMaxImageSide
-// (checked on the header, before any pixel memory is allocated), or are undecodable.
+// InvalidArgument if the bytes are empty, not a PNG/JPEG, declare a side above kMaxImageSide or
+// an area above kMaxImagePixels (checked on the header, before any pixel memory is allocated),
+// or are undecodable.
 absl::StatusOr<Image> DecodeImage(std::string_view bytes, std::string_view field = "image");
 
 // Lossless PNG bytes of a valid image.

@@ -38,6 +38,11 @@ absl::Status CheckCamera(const CameraIntrinsics& camera, std::string_view side) 
   if (camera.height < 1 || camera.height > kMaxImageSide) {
     return bad("image_height", camera.height, Cat("must be in [1, ", kMaxImageSide, "]"));
   }
+  if (std::int64_t{camera.width} * camera.height > kMaxImagePixels) {
+    return absl::InvalidArgumentError(Cat("calibration K_", side, " image ", camera.width, " x ",
+                                          camera.height, " px: at most ", kMaxImagePixels,
+                                          " pixels (4096 x 4096)"));
+  }
   if (!camera.K.allFinite()) return bad("entry", camera.K.maxCoeff(), "every entry must be finite");
   if (!(camera.fx() > 0.0)) return bad("fx", camera.fx(), "must be a positive finite number");
   if (!(camera.fy() > 0.0)) return bad("fy", camera.fy(), "must be a positive finite number");

@@ -14,7 +14,8 @@
 // X_W_Cr = X_W_Cl * X_Cr_Cl^-1.
 //
 // Invariants checked by ValidateStereoCalibration (what Parse and Write enforce):
-//   image sizes in [1, kMaxImageSide] and equal for both cameras (the yaml has one size);
+//   image sizes in [1, kMaxImageSide], at most kMaxImagePixels in all, and equal for both
+//   cameras (the yaml has one size);
 //   every number finite; fx, fy > 0; K's bottom row (0 0 1) and K(1,0) = 0;
 //   R and the rotation of X_W_Cl orthonormal with det +1 (within kRotationTolerance);
 //   T not zero (a stereo rig needs a baseline).

@@ -59,6 +59,27 @@ TEST(ImageTest, WrapRawImageChecksTheSize) {
   EXPECT_FALSE(WrapRawImage(4, 2, 2, right).ok());  // 2 channels are not accepted
 }
 
+// The area bound: a PNG header declaring 16384 x 16384 px (each side allowed) is refused before
+// decoding, naming the pixel count; 16384 x 1024 passes the header check.
+TEST(ImageTest, AreaAboveTheBoundIsRefusedFromTheHeader) {
+  const absl::StatusOr<std::string> small = EncodePng(MakeImage(16384, 1024, 1));
+  ASSERT_TRUE(small.ok());
+  EXPECT_TRUE(DecodeImage(*small).ok());
+  std::string huge = *small;
+  // The IHDR height (bytes 20-23, big-endian) from 1024 to 16384: the header alone now declares
+  // a 268 MP image (the data behind it is short, which decoding would find out).
+  huge[20] = 0;
+  huge[21] = 0;
+  huge[22] = 0x40;
+  huge[23] = 0;
+  const absl::StatusOr<Image> refused = DecodeImage(huge, "frame 0 left");
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.status().message().find("268435456 pixels, at most 16777216"),
+            std::string::npos)
+      << refused.status();
+  EXPECT_THROW(MakeImage(16384, 16384, 1), std::invalid_argument);
+}
+
 // An image whose data does not match its sizes does not validate.
 TEST(ImageTest, ValidateImageRejectsInconsistentSizes) {
   Image image = MakeImage(3, 3, 1);

@@ -113,6 +113,16 @@ TEST(StereoCalibrationTest, ValidationNamesTheBrokenField) {
   rig.left.distortion[2] = std::nan("");
   EXPECT_NE(ValidateStereoCalibration(rig).message().find("D_left(2)"), std::string_view::npos);
 
+  // 16384 px sides are allowed, but not both at once: 805 MB per decoded image.
+  rig = test_scenes::TestRig();
+  rig.left.width = rig.right.width = 16384;
+  rig.left.height = rig.right.height = 1024;
+  EXPECT_TRUE(ValidateStereoCalibration(rig).ok()) << ValidateStereoCalibration(rig);
+  rig.left.height = rig.right.height = 16384;
+  EXPECT_NE(ValidateStereoCalibration(rig).message().find("K_left image 16384 x 16384 px"),
+            std::string_view::npos)
+      << ValidateStereoCalibration(rig);
+
   rig = test_scenes::TestRig();
   rig.X_Cr_Cl.translation().setZero();
   EXPECT_NE(ValidateStereoCalibration(rig).message().find("baseline"), std::string_view::npos);
