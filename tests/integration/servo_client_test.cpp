@@ -14,6 +14,7 @@
 #include "server/vision/object_description.h"
 #include "server/vision/stereo_stream.h"
 #include "server/vision/synthetic_renderer.h"
+#include "tests/integration/plugin_dirs.h"
 
 namespace graspd {
 namespace {
@@ -55,6 +56,20 @@ std::vector<vision::PoseRecord> RecordStream(const fs::path& dir) {
   return truth;
 }
 
+// `graspctl --server ADDRESS servo ARGS`: its JSON lines, and its exit status in *status.
+std::vector<nlohmann::json> RunServo(const std::string& address, const std::string& args,
+                                     int* status) {
+  const std::string command = std::string(GRASPCTL) + " --server " + address + " servo " + args;
+  std::vector<nlohmann::json> lines;
+  FILE* out = popen(command.c_str(), "r");
+  if (out == nullptr) return lines;
+  char buffer[1 << 16];
+  while (std::fgets(buffer, sizeof(buffer), out) != nullptr)
+    lines.push_back(nlohmann::json::parse(buffer));
+  *status = pclose(out);
+  return lines;
+}
+
 // One JSON line per frame, an estimate within kPositionTol_m of the truth, then the end line.
 TEST(ServoClient, StreamsARecordedFolderAsJsonLines) {
   const fs::path dir =
@@ -65,15 +80,10 @@ TEST(ServoClient, StreamsARecordedFolderAsJsonLines) {
   options.binary = GRASPD_BINARY;
   options.extra_args = {"--plugin-dir", PLUGIN_DIR, "--workers", "2"};
   client::LocalServer server(options);
-  const std::string command = std::string(GRASPCTL) + " --server " + server.address() + " servo " +
-                              dir.string() + " --style graspd.style.base_plane";
-  FILE* out = popen(command.c_str(), "r");
-  ASSERT_NE(out, nullptr);
-  std::vector<nlohmann::json> lines;
-  char buffer[1 << 16];
-  while (std::fgets(buffer, sizeof(buffer), out) != nullptr)
-    lines.push_back(nlohmann::json::parse(buffer));
-  EXPECT_EQ(pclose(out), 0);
+  int status = -1;
+  const std::vector<nlohmann::json> lines =
+      RunServo(server.address(), dir.string() + " --style graspd.style.base_plane", &status);
+  EXPECT_EQ(status, 0);
   ASSERT_EQ(lines.size(), static_cast<std::size_t>(kFrames + 1));
   for (int i = 0; i < kFrames; ++i) {
     const nlohmann::json& j = lines[static_cast<std::size_t>(i)];
@@ -98,27 +108,19 @@ TEST(ServoClient, ControllerFailuresAreNotOk) {
       fs::temp_directory_path() / ("graspd_servo_failing_" + std::to_string(getpid()));
   fs::remove_all(dir);
   const std::vector<vision::PoseRecord> truth = RecordStream(dir / "stream");
-  const fs::path plugins = dir / "plugins";
-  fs::create_directories(plugins);
-  for (const fs::directory_entry& e : fs::directory_iterator(PLUGIN_DIR)) {
-    if (e.path().extension() == ".so") fs::create_symlink(e.path(), plugins / e.path().filename());
-  }
-  fs::create_symlink(FAILING_CONTROLLER, plugins / fs::path(FAILING_CONTROLLER).filename());
   client::LocalServerOptions options;
   options.binary = GRASPD_BINARY;
-  options.extra_args = {"--plugin-dir", plugins.string(), "--workers", "1"};
+  options.extra_args = {
+      "--plugin-dir",
+      integration::PluginDirWith(dir / "plugins", PLUGIN_DIR, FAILING_CONTROLLER).string(),
+      "--workers", "1"};
   client::LocalServer server(options);
-  const std::string command = std::string(GRASPCTL) + " --server " + server.address() + " servo " +
-                              (dir / "stream").string() +
-                              " --style graspd.style.base_plane"
-                              " --controller graspd.test.failing_controller";
-  FILE* out = popen(command.c_str(), "r");
-  ASSERT_NE(out, nullptr);
-  std::vector<nlohmann::json> lines;
-  char buffer[1 << 16];
-  while (std::fgets(buffer, sizeof(buffer), out) != nullptr)
-    lines.push_back(nlohmann::json::parse(buffer));
-  pclose(out);
+  int status = -1;
+  const std::vector<nlohmann::json> lines =
+      RunServo(server.address(),
+               (dir / "stream").string() +
+                   " --style graspd.style.base_plane --controller graspd.test.failing_controller",
+               &status);
   fs::remove_all(dir);
   ASSERT_EQ(lines.size(), static_cast<std::size_t>(kFrames + 1));
   for (int i = 0; i < kFrames; ++i) {

@@ -21,6 +21,7 @@
 #include "client/servo_scene.h"
 #include "graspd/v1/grasp_service.grpc.pb.h"
 #include "graspd/v1/servo_service.grpc.pb.h"
+#include "tests/integration/plugin_dirs.h"
 
 namespace graspd {
 namespace {
@@ -542,11 +543,7 @@ TEST(ServoController, FailuresAreReportedPerFrameAndTheStreamGoesOn) {
   const fs::path dir =
       fs::temp_directory_path() / ("graspd_servo_plugins_" + std::to_string(getpid()));
   fs::remove_all(dir);
-  fs::create_directories(dir);
-  for (const fs::directory_entry& e : fs::directory_iterator(kPlugins)) {
-    if (e.path().extension() == ".so") fs::create_symlink(e.path(), dir / e.path().filename());
-  }
-  fs::create_symlink(FAILING_CONTROLLER, dir / fs::path(FAILING_CONTROLLER).filename());
+  integration::PluginDirWith(dir, kPlugins, FAILING_CONTROLLER);
   client::LocalServerOptions options;
   options.binary = kGraspd;
   options.extra_args = {"--plugin-dir", dir.string(), "--workers", "1"};

@@ -157,8 +157,12 @@ void JointSpaceSolver::FillRowSide(const ContactSide& side, const btVector3& dir
                       : angular                   ? n_angular.dot(side.columns.angular[dof])
                                                   : n_linear.dot(side.columns.linear[dof]);
   }
-  const btScalar* h_inv = InverseMass(side.body);
-  btScalar* response = &m_data.m_deltaVelocitiesUnitImpulse[jacobian_index];
+  ApplyInverseMass(InverseMass(side.body), n, jacobian,
+                   &m_data.m_deltaVelocitiesUnitImpulse[jacobian_index]);
+}
+
+void JointSpaceSolver::ApplyInverseMass(const btScalar* h_inv, int n, const btScalar* jacobian,
+                                        btScalar* response) {
   for (int i = 0; i < 6; ++i)
     response[i] = 0.0;
   for (int k = 0; k < n; ++k) {

@@ -76,14 +76,8 @@ void JointSpaceSolver::FillJointSide(btMultiBody* body, const btScalar* jacobian
   btScalar* response = &m_data.m_deltaVelocitiesUnitImpulse[jacobian_index];
   for (int i = 0; i < entries; ++i)
     jac[i] = jacobian[i];
-  for (int i = 0; i < 6; ++i)
-    response[i] = 0.0;
-  for (int k = 0; k < n; ++k) {
-    btScalar r = 0.0;
-    for (int j = 0; j < n; ++j)
-      r += h_inv[k * n + j] * jacobian[6 + j];
-    response[6 + k] = r;
-  }
+  // Exact for these Jacobians, fused multiply-adds or not: each term is h * 0 or h * +-1.
+  ApplyInverseMass(h_inv, n, jacobian, response);
 }
 
 btScalar JointSpaceSolver::FillJointRow(btMultiBodySolverConstraint& row, btMultiBodyConstraint& c,

@@ -119,6 +119,9 @@ class JointSpaceSolver : public btMultiBodyConstraintSolver {
   void FillRowSide(const ContactSide& side, const btVector3& direction, bool angular,
                    int jacobian_index);
   const btScalar* InverseMass(btMultiBody* body);  // H^-1, found once per body per solve
+  // response = H^-1 J for a row's 6 + n entries (the base's 0); h_inv row-major n x n.
+  static void ApplyInverseMass(const btScalar* h_inv, int n, const btScalar* jacobian,
+                               btScalar* response);
   static void FindColumns(ContactSide& side);
 
   Code code_;
