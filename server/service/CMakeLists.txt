@@ -11,7 +11,7 @@ target_link_libraries(graspd_civetweb INTERFACE ${GRASPD_CIVETWEB_LIBRARY})
 graspd_library(graspd_service
   SOURCES logging.cpp worker_pool.cpp server_config.cpp auth.cpp plugin_conversion.cpp
           grasp_service.cpp server.cpp hand_models.cpp hand_conversion.cpp proto_geometry.cpp object_conversion.cpp
-          object_store.cpp candidate_conversion.cpp planning.cpp evaluation.cpp
+          object_store.cpp candidate_conversion.cpp planning.cpp evaluation.cpp number_checks.cpp
           kinematic_evaluation.cpp
           evaluate_reactor.cpp metrics_text.cpp metrics_registry.cpp metrics_service.cpp
           metrics_http.cpp

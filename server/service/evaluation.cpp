@@ -7,17 +7,16 @@
 
 #include "server/common/strings.h"
 #include "server/service/hand_conversion.h"
+#include "server/service/number_checks.h"
 #include "server/service/proto_geometry.h"
 
 namespace graspd::service {
 namespace {
 
+// Every number here has 0 for "the preset's value" (the callers substitute it).
 absl::Status InRange(double value, double lo, double hi, bool lo_open, const std::string& field,
                      const char* unit) {
-  const bool ok = std::isfinite(value) && (lo_open ? value > lo : value >= lo) && value <= hi;
-  if (ok) return absl::OkStatus();
-  return absl::InvalidArgumentError(Cat(field, " = ", value, ": must lie in ", lo_open ? "(" : "[",
-                                        lo, ", ", hi, "] ", unit, " (0: default)"));
+  return CheckInRange(value, lo, hi, lo_open, /*zero_is_default=*/true, field, unit);
 }
 
 // 0 means "the preset's value"; anything else must lie in (lo, hi].

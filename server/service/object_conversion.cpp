@@ -18,6 +18,7 @@
 #include "server/geometry/parametric_object.h"
 #include "server/geometry/primitive_object.h"
 #include "server/geometry/surface_library.h"
+#include "server/service/number_checks.h"
 #include "server/service/proto_geometry.h"
 
 namespace graspd::service {
@@ -86,13 +87,10 @@ const std::map<std::string, NamedSurfaceMaker>& NamedSurfaces() {
   return makers;
 }
 
+// A primitive's size: positive, up to hi.
 absl::Status CheckSize(double value, double lo, double hi, const std::string& field,
                        const char* unit) {
-  if (!std::isfinite(value) || value <= lo || value > hi) {
-    return absl::InvalidArgumentError(
-        Cat(field, " = ", value, ": must lie in (", lo, ", ", hi, "] ", unit));
-  }
-  return absl::OkStatus();
+  return CheckInRange(value, lo, hi, /*lo_open=*/true, /*zero_is_default=*/false, field, unit);
 }
 
 absl::StatusOr<geometry::Primitive> PrimitiveFromProto(const v1::Primitive& p,

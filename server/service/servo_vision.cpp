@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "server/common/strings.h"
+#include "server/service/number_checks.h"
 #include "server/service/proto_geometry.h"
 
 namespace graspd::service {
@@ -47,16 +48,6 @@ absl::Status CheckSide(int value, const std::string& field, int fallback) {
   if (value == 0 || (value >= 32 && value <= 2048)) return absl::OkStatus();
   return absl::InvalidArgumentError(
       Cat(field, " = ", value, ": must lie in [32, 2048] px (0: ", fallback, ")"));
-}
-
-// `value` in [lo, hi] (or (lo, hi] when lo_open); 0 means the default when zero_is_default.
-absl::Status CheckNumber(double value, double lo, double hi, bool lo_open, bool zero_is_default,
-                         const std::string& field, const char* unit) {
-  const bool in_range = std::isfinite(value) && (lo_open ? value > lo : value >= lo) && value <= hi;
-  if (in_range || (zero_is_default && value == 0.0)) return absl::OkStatus();
-  return absl::InvalidArgumentError(Cat(field, " = ", value, ": must lie in ", lo_open ? "(" : "[",
-                                        lo, ", ", hi, "] ", unit,
-                                        zero_is_default ? " (0: default)" : ""));
 }
 
 }  // namespace
@@ -103,14 +94,14 @@ absl::Status CheckSimulatedCameras(const v1::SimulatedCameras& c, const std::str
   const absl::Status checks[] = {
       CheckSide(c.width_px(), field + ".width_px", 320),
       CheckSide(c.height_px(), field + ".height_px", 240),
-      CheckNumber(c.focal_px(), 0.0, 1e5, true, true, field + ".focal_px", "px"),
-      CheckNumber(c.baseline_m(), 0.0, 2.0, true, true, field + ".baseline_m", "m"),
-      CheckNumber(c.noise_stddev(), 0.0, 50.0, false, false, field + ".noise_stddev",
-                  "grey levels"),
-      CheckNumber(c.truth_noise_position_m(), 0.0, 0.1, false, false,
-                  field + ".truth_noise_position_m", "m"),
-      CheckNumber(c.truth_noise_rotation_rad(), 0.0, 1.0, false, false,
-                  field + ".truth_noise_rotation_rad", "rad"),
+      CheckInRange(c.focal_px(), 0.0, 1e5, true, true, field + ".focal_px", "px"),
+      CheckInRange(c.baseline_m(), 0.0, 2.0, true, true, field + ".baseline_m", "m"),
+      CheckInRange(c.noise_stddev(), 0.0, 50.0, false, false, field + ".noise_stddev",
+                   "grey levels"),
+      CheckInRange(c.truth_noise_position_m(), 0.0, 0.1, false, false,
+                   field + ".truth_noise_position_m", "m"),
+      CheckInRange(c.truth_noise_rotation_rad(), 0.0, 1.0, false, false,
+                   field + ".truth_noise_rotation_rad", "rad"),
   };
   for (const absl::Status& s : checks) {
     if (!s.ok()) return s;
