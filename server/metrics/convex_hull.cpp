@@ -110,21 +110,27 @@ struct ConvexHull6::Impl {
     qh_zero(&qh, err);
   }
   ~Impl() {
-    if (built) {
-      int curlong = 0, totlong = 0;
-      qh_freeqhull(&qh, qh_ALL);
-      qh_memfreeshort(&qh, &curlong, &totlong);
-    }
+    Free();
     std::fclose(err);
     std::free(err_buffer);
   }
   Impl(const Impl&) = delete;
   Impl& operator=(const Impl&) = delete;
 
-  // One qhull run; returns qhull's exit code. The previous hull is freed first (its short
-  // memory stays pooled in qh for this run).
+  // Frees the last hull, long and short memory alike. qhull's short-memory pool does not
+  // survive a run: qh_new_qhull starts new free lists, so a pool kept from the last run is never
+  // reused, only grown (it once reached 740 MB over 2000 hulls of one reused object).
+  void Free() {
+    if (!built) return;
+    int curlong = 0, totlong = 0;
+    qh_freeqhull(&qh, !qh_ALL);
+    qh_memfreeshort(&qh, &curlong, &totlong);
+    built = false;
+  }
+
+  // One qhull run; returns qhull's exit code. The previous hull is freed first.
   int Run(int n, const char* options) {
-    if (built) qh_freeqhull(&qh, !qh_ALL);
+    Free();
     built = true;
     std::fseek(err, 0, SEEK_SET);
     // qhull's C API takes the command as char*; give it a private copy.

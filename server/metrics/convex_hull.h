@@ -32,9 +32,10 @@
 // contacts (32-56 wrenches) it used 12-19 points and 3-9 steps, about 13x less time than
 // Compute (bench/metrics: BM_EpsilonL1_6Contacts_*).
 //
-// Units: those of the points. Threading: a ConvexHull6 owns one qhT (qhull's per-call state,
-// kept between calls so qhull's small-block memory pools are reused) and must be used by one
-// thread at a time; distinct objects are independent (qhull_r has no globals).
+// Units: those of the points. Memory: each run frees the last run's hull, short memory
+// included, so a reused object stays at one hull's size. Threading: a ConvexHull6 owns one qhT
+// (qhull's per-call state) and must be used by one thread at a time; distinct objects are
+// independent (qhull_r has no globals).
 #pragma once
 
 #include <Eigen/Core>

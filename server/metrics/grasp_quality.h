@@ -10,7 +10,8 @@
 //
 // Threading and allocation (Pinocchio's Model/Data split): GraspQualityWorkspace holds the
 // reusable buffers and the qhull state; use one per thread. After the first grasp of a given
-// size, the enumeration paths do not allocate (qhull allocates inside its own pools).
+// size, the enumeration paths do not allocate (qhull allocates for each hull and frees it at
+// the next).
 // Units as in the headers above; everything in the object frame O.
 #pragma once
 

@@ -2,8 +2,11 @@
 // (ConvexHull6::ComputeInscribedBall) against plain qhull's whole hull and brute force.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <fstream>
 #include <numbers>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "server/metrics/convex_hull.h"
@@ -134,6 +137,41 @@ TEST(InscribedBall, ReusedHullAnswersAsAFreshOne) {
     EXPECT_EQ(a.points_used, b.points_used) << "trial " << trial;
     (void)reused.Compute(ws.wrenches(), /*want_volume=*/true);
   }
+}
+
+long ResidentKb() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+  }
+  return -1;
+}
+
+// A hull object reused for many grasps (a plugin's per-thread workspace) keeps its memory flat:
+// each qhull run returns the last one's memory. It once kept every run's facets, about 90 kB
+// per 48-point grasp (90 MB over this loop). AddressSanitizer holds freed memory in quarantine,
+// so the bound is not checked under it.
+TEST(InscribedBall, ReusedHullDoesNotGrowWithEveryGrasp) {
+  std::mt19937_64 rng(17);
+  WrenchSpace ws;
+  ws.Assign(OnCylinder(6, 0.035, rng), {0.5, 8}, {});
+  ConvexHull6 hull;
+  for (int i = 0; i < 20; ++i) {  // warm up the allocator
+    (void)hull.ComputeInscribedBall(ws.wrenches());
+    (void)hull.Compute(ws.wrenches(), /*want_volume=*/true);
+  }
+  const long before_kb = ResidentKb();
+  for (int i = 0; i < 1000; ++i) {
+    (void)hull.ComputeInscribedBall(ws.wrenches());
+    (void)hull.Compute(ws.wrenches(), /*want_volume=*/true);
+  }
+  const long after_kb = ResidentKb();
+  std::printf("resident memory over 2000 hulls: %ld -> %ld kB\n", before_kb, after_kb);
+#if !defined(__SANITIZE_ADDRESS__)
+  ASSERT_GT(before_kb, 0);
+  EXPECT_LT(after_kb - before_kb, 16 * 1024);
+#endif
 }
 
 TEST(InscribedBall, RefusesNonFinitePoints) {
