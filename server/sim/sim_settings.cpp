@@ -33,6 +33,9 @@ void ValidateSolverSettings(const SolverSettings& s) {
   CheckNonNegative(s.cfm, "SolverSettings", "cfm");
   CheckPositive(s.coupling_erp, "SolverSettings", "coupling_erp");
   CheckNonNegative(s.warmstarting_factor, "SolverSettings", "warmstarting_factor");
+  GRASPD_CHECK_ARG(s.island_batch_size >= 1 && s.island_batch_size <= 1000000,
+                   Cat("SolverSettings.island_batch_size = ", s.island_batch_size,
+                       ": must lie in [1, 1000000]"));
 }
 
 void ValidateHandDriveSettings(const HandDriveSettings& d) {

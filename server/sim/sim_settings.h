@@ -108,6 +108,10 @@ struct SolverSettings {
   double cfm = 0.0;
   double coupling_erp = 0.8;
   double warmstarting_factor = 0.5;  // of the last step's contact impulses
+  // Bullet's m_minimumSolverBatchSize: simulation islands are solved together until their
+  // constraints and manifolds exceed it, so a trial's world (about 30) is one solve per step; 1
+  // solves each island on its own (a finger can then be in two solves of one step).
+  int island_batch_size = 128;
   // Which code solves the constraints (detail/joint_space_solver.h): graspd's contact rows and
   // sweeps, equal to Bullet's up to rounding and faster; graspd's sweeps on Bullet's contact
   // rows (and graspd's joint rows, which equal Bullet's), bit-identical to Bullet; or Bullet's

@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <chrono>
 #include <map>
+#include <thread>
 
 #include "tests/integration/campaign_harness.h"
 
@@ -28,6 +30,28 @@ std::map<std::string, std::int64_t> ItemsPerEndpoint(const std::string& db) {
   return counts;
 }
 
+// Waits until `db` has `items` done items, or until the count has not moved for `stall_s`;
+// false only if neither happens within `timeout_s`.
+bool WaitForDoneOrStall(const std::string& db, std::int64_t items, double stall_s,
+                        double timeout_s) {
+  using Clock = std::chrono::steady_clock;
+  const auto until = Clock::now() + std::chrono::duration<double>(timeout_s);
+  std::int64_t last = DoneItems(db);
+  auto last_change = Clock::now();
+  while (Clock::now() < until) {
+    const std::int64_t done = DoneItems(db);
+    if (done >= items) return true;
+    if (done != last) {
+      last = done;
+      last_change = Clock::now();
+    } else if (Clock::now() - last_change > std::chrono::duration<double>(stall_s)) {
+      return true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
 // Three servers, one killed after a few items: the campaign completes on the other two.
 TEST(CampaignScale, SurvivesOneOfThreeServersKilled) {
   auto a = StartGraspd(1), b = StartGraspd(1), c = StartGraspd(1);
@@ -37,20 +61,23 @@ TEST(CampaignScale, SurvivesOneOfThreeServersKilled) {
   pid_t client =
       SpawnGraspctl(dir, CampaignArgs(dir, {"--server", servers, "--jobs", std::to_string(kJobs)}));
   ASSERT_TRUE(WaitForDone(db, 6, 120.0)) << ReadText(dir.File("stderr.txt"));
-  // b freezes first: the calls it holds, and those round robin still hands it, hang. Six more
-  // items done elsewhere mean new calls went out after the freeze (a job sends its next call
-  // as soon as it has recorded one), and round robin gives every third to b; so b is killed
-  // holding calls. (Killed at a random moment it could be between calls, with nothing to retry.)
+  // b freezes first: the calls it holds, and those round robin still hands it, hang. The test
+  // then waits until six more items are done elsewhere, or until no item has been done for 3 s
+  // (every job then waits on b); either way new calls went out after the freeze (a job sends
+  // its next call as soon as it has recorded one) and round robin gave one of every three to b,
+  // or b held calls from the start. So b is killed holding calls. (Killed at a random moment it
+  // could be between calls, with nothing to retry.)
   ASSERT_EQ(kill(b->pid(), SIGSTOP), 0);
   // Items that b finished before it stopped.
   const std::int64_t b_done_at_stop = ItemsPerEndpoint(db)[EndpointOf(*b)];
   const std::int64_t done_at_stop = DoneItems(db);
-  ASSERT_TRUE(WaitForDone(db, static_cast<int>(done_at_stop) + 6, 120.0))
+  ASSERT_TRUE(WaitForDoneOrStall(db, done_at_stop + 6, 3.0, 120.0))
       << ReadText(dir.File("stderr.txt"));
+  const std::int64_t done_at_kill = DoneItems(db);
   kill(b->pid(), SIGKILL);
   Result result = FinishGraspctl(dir, client);
   ASSERT_EQ(result.exit_code, 0) << result.err;
-  EXPECT_LT(done_at_stop + 6, kItems) << "the campaign finished before the kill";
+  EXPECT_LT(done_at_kill, kItems) << "the campaign finished before the kill";
 
   // Every item exactly once, with all its trials.
   EXPECT_EQ(DoneItems(db), kItems);

@@ -126,6 +126,24 @@ TEST(TrialDeterminismTest, JointSpaceSweepsMatchBulletsBitForBit) {
   }
 }
 
+// The same with every simulation island solved on its own (island_batch_size 1, several solves
+// per step). (A finger could then be in two solves of one step: F3's base, the kinematic palm,
+// touching the object while its links do not. graspd's sweeps then write the multibody's copy of
+// the velocity changes as Bullet does instead of copying it at the end (Rows::CollectBodies);
+// no trial here reaches that case, so this test does not exercise that branch.)
+TEST(TrialDeterminismTest, JointSpaceSweepsMatchBulletsIslandByIsland) {
+  TrialRequest r = CylinderRequest(ShakeProtocol());
+  r.trajectory.rate_hz = 1.0 / r.solver.time_step_s;
+  r.trajectory.max_samples = 100000;
+  r.solver.island_batch_size = 1;
+  r.solver.code = SolverSettings::Code::kGraspdSweeps;
+  const TrialResult ours = RunTrial(r);
+  r.solver.code = SolverSettings::Code::kBullet;
+  const TrialResult bullets = RunTrial(r);
+  EXPECT_GT(ours.trajectory.samples.size(), 400u);
+  ExpectIdentical(ours, bullets);
+}
+
 // graspd's contact rows (joint_space_contacts.cpp) equal Bullet's up to rounding: through four
 // protocols the trials end alike, and the object and joints follow Bullet's to well under what
 // a trial resolves. The rounding stays at 1e-11 m while nothing moves the palm (gravity6); it

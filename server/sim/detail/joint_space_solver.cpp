@@ -171,18 +171,38 @@ struct JointSpaceSolver::Rows {
   std::vector<Row> non_contact, normal, spinning, rolling, lateral;
   // One side per multibody the rows touch, for CopyBodyDeltas.
   std::vector<Side> bodies;
+  // Each body's two copies at the end of the setup, when they differ (see below).
+  std::vector<std::vector<btScalar>> body_at_setup, solver_at_setup;
+  bool copies_equal = true;
 
+  // After the setup (and its warm starts) the two copies are equal unless a multibody already
+  // had velocity changes this step, from an earlier solve (Bullet solves islands in batches of
+  // SolverSettings::island_batch_size; with the default a trial's world is one batch). Then what
+  // the sweeps add to the solver's copy is added to the multibody's at the end.
   void CollectBodies() {
     bodies.clear();
+    copies_equal = true;
     for (const std::vector<Row>* kind : {&non_contact, &normal, &spinning, &rolling, &lateral}) {
       for (const Row& row : *kind) {
         for (const Side* side : {&row.a, &row.b}) {
           if (side->body == nullptr) continue;
           const bool known = std::any_of(bodies.begin(), bodies.end(),
                                          [&](const Side& b) { return b.body == side->body; });
-          if (!known) bodies.push_back(*side);
+          if (known) continue;
+          bodies.push_back(*side);
+          copies_equal = copies_equal &&
+                         std::equal(side->body_delta + side->first, side->body_delta + side->end,
+                                    side->accumulated + side->first);
         }
       }
+    }
+    if (copies_equal) return;
+    body_at_setup.resize(bodies.size());
+    solver_at_setup.resize(bodies.size());
+    for (std::size_t b = 0; b < bodies.size(); ++b) {
+      const Side& side = bodies[b];
+      body_at_setup[b].assign(side.body_delta, side.body_delta + side.end);
+      solver_at_setup[b].assign(side.accumulated, side.accumulated + side.end);
     }
   }
 
@@ -190,11 +210,18 @@ struct JointSpaceSolver::Rows {
   // multibody's own (applied to its velocities after the solve): the same increments in the same
   // order, both from zero (the multibody's is cleared after each step, the solver's allocated
   // cleared). The sweeps add to the solver's copy only, and the multibody's is set from it once,
-  // here: the same numbers with half the writes of the sweeps' inner loop.
+  // here: the same numbers with half the writes of the sweeps' inner loop. When the copies
+  // differed after the setup, the sweeps' share is added instead (equal to Bullet's up to
+  // rounding, in that case only).
   void CopyBodyDeltas() const {
-    for (const Side& side : bodies) {
-      for (int i = side.first; i < side.end; ++i)
-        side.body_delta[i] = side.accumulated[i];
+    for (std::size_t b = 0; b < bodies.size(); ++b) {
+      const Side& side = bodies[b];
+      for (int i = side.first; i < side.end; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        side.body_delta[i] =
+            copies_equal ? side.accumulated[i]
+                         : body_at_setup[b][k] + (side.accumulated[i] - solver_at_setup[b][k]);
+      }
     }
   }
 };

@@ -34,6 +34,7 @@ inline void ApplySolverSettings(const SolverSettings& settings, btContactSolverI
   info.m_warmstartingFactor = settings.warmstarting_factor;
   info.m_articulatedWarmstartingFactor = settings.warmstarting_factor;
   info.m_leastSquaresResidualThreshold = settings.residual_threshold;
+  info.m_minimumSolverBatchSize = settings.island_batch_size;
   info.m_restitution = 0.0;
   info.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_USE_ARTICULATED_WARMSTARTING |
                       SOLVER_USE_2_FRICTION_DIRECTIONS;
