@@ -283,11 +283,8 @@ void JointSpaceSolver::SetUpContactRow(btMultiBodySolverConstraint& row, const C
   for (const ContactSide* side : {&a, &b}) {
     const bool is_a = side == &a;
     if (side->body != nullptr) {
-      const int jacobian_index = is_a ? row.m_jacAindex : row.m_jacBindex;
-      btScalar* response = &m_data.m_deltaVelocitiesUnitImpulse[jacobian_index];
-      side->body->applyDeltaVeeMultiDof2(response, impulse);
-      applyDeltaVee(response, impulse, is_a ? row.m_deltaVelAindex : row.m_deltaVelBindex,
-                    side->body->getNumDofs() + 6);
+      WarmStartSide(side->body, is_a ? row.m_jacAindex : row.m_jacBindex,
+                    is_a ? row.m_deltaVelAindex : row.m_deltaVelBindex, impulse);
     } else if (side->rigid != nullptr) {
       btSolverBody& sb = m_tmpSolverBodyPool[side->solver_body_id];
       const btVector3& normal = is_a ? row.m_contactNormal1 : row.m_contactNormal2;

@@ -20,7 +20,6 @@
 // multibody on the fast path (a static or kinematic base, at most kMaxFastDofs joints). Gears,
 // plain Bullet constraints and other bodies go to Bullet's own createConstraintRows.
 #include <algorithm>
-#include <tuple>
 
 #include "server/sim/detail/joint_constraints.h"
 #include "server/sim/detail/joint_space_solver.h"
@@ -63,15 +62,7 @@ void JointSpaceSolver::FillJointSide(btMultiBody* body, const btScalar* jacobian
                                      int& jacobian_index) {
   const int n = body->getNumDofs();
   const int entries = n + 6;
-  velocity_index = body->getCompanionId();
-  if (velocity_index < 0) {
-    velocity_index = m_data.m_deltaVelocities.size();
-    body->setCompanionId(velocity_index);
-    m_data.m_deltaVelocities.resize(velocity_index + entries);
-  }
-  jacobian_index = m_data.m_jacobians.size();
-  m_data.m_jacobians.resize(jacobian_index + entries);
-  m_data.m_deltaVelocitiesUnitImpulse.resize(jacobian_index + entries);
+  AllocateRowSide(body, velocity_index, jacobian_index);
   btScalar* jac = &m_data.m_jacobians[jacobian_index];
   btScalar* response = &m_data.m_deltaVelocitiesUnitImpulse[jacobian_index];
   for (int i = 0; i < entries; ++i)
@@ -197,14 +188,11 @@ void JointSpaceSolver::ConvertJointRows(const btContactSolverInfo& info) {
     row.m_appliedImpulse = row.m_orgConstraint->getAppliedImpulse(row.m_orgDofIndex) *
                            info.m_articulatedWarmstartingFactor;
     if (row.m_appliedImpulse == 0.0) continue;
-    const btScalar impulse = row.m_appliedImpulse;
-    for (const auto& [body, jacobian_index, velocity_index] :
-         {std::tuple{row.m_multiBodyA, row.m_jacAindex, row.m_deltaVelAindex},
-          std::tuple{row.m_multiBodyB, row.m_jacBindex, row.m_deltaVelBindex}}) {
-      if (body == nullptr) continue;
-      btScalar* response = &m_data.m_deltaVelocitiesUnitImpulse[jacobian_index];
-      body->applyDeltaVeeMultiDof2(response, impulse);
-      applyDeltaVee(response, impulse, velocity_index, body->getNumDofs() + 6);
+    if (row.m_multiBodyA != nullptr) {
+      WarmStartSide(row.m_multiBodyA, row.m_jacAindex, row.m_deltaVelAindex, row.m_appliedImpulse);
+    }
+    if (row.m_multiBodyB != nullptr) {
+      WarmStartSide(row.m_multiBodyB, row.m_jacBindex, row.m_deltaVelBindex, row.m_appliedImpulse);
     }
   }
 }

@@ -266,6 +266,17 @@ btScalar JointSpaceSolver::solveGroupCacheFriendlySetup(
   return result;
 }
 
+// Here, in this -ffp-contract=off file, for the two copies to get the same roundings: built with
+// joint_space_contacts.cpp's fused multiply-adds, the inline applyDeltaVeeMultiDof2 rounded the
+// multibody's copy differently from Bullet's own applyDeltaVee, and one solve in ten then found
+// the copies unequal (Rows::CollectBodies).
+void JointSpaceSolver::WarmStartSide(btMultiBody* body, int jacobian_index, int velocity_index,
+                                     btScalar impulse) {
+  btScalar* response = &m_data.m_deltaVelocitiesUnitImpulse[jacobian_index];
+  body->applyDeltaVeeMultiDof2(response, impulse);
+  applyDeltaVee(response, impulse, velocity_index, body->getNumDofs() + 6);
+}
+
 btScalar JointSpaceSolver::solveGroupCacheFriendlyFinish(btCollisionObject** bodies, int num_bodies,
                                                          const btContactSolverInfo& info) {
   rows_->CopyBodyDeltas();

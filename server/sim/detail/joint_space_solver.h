@@ -107,6 +107,9 @@ class JointSpaceSolver : public btMultiBodyConstraintSolver {
                      const btVector3& direction, bool angular, btScalar& relative_velocity,
                      const btContactSolverInfo& info);
   void AllocateRowSide(btMultiBody* body, int& velocity_index, int& jacobian_index);
+  // A row side's warm-start impulse added to both copies of its multibody's velocity changes
+  // (the solver's and the multibody's), as Bullet does.
+  void WarmStartSide(btMultiBody* body, int jacobian_index, int velocity_index, btScalar impulse);
   // Joint rows (joint_space_joint_rows.cpp): the motors' and limits' rows on fast-path bodies
   // from H^-1, the others by Bullet's code, then Bullet's warm start of them all.
   void ConvertJointRows(const btContactSolverInfo& info);
