@@ -59,6 +59,16 @@ SimulatedServo::SimulatedServo(const sim::ServoSetup& setup,
   last_command_.spread_rad = setup.spread_rad;
 }
 
+std::string ControlFailure(const absl::StatusOr<plugin::ControlOutput>& out,
+                           const plugin::ControllerHandle& controller, std::size_t targets) {
+  if (!out.ok()) return std::string(out.status().message());
+  if (out->chosen_target < 0 || static_cast<std::size_t>(out->chosen_target) >= targets) {
+    return Cat("controller ", controller.info().name, " chose target ", out->chosen_target, " of ",
+               targets);
+  }
+  return "";
+}
+
 absl::StatusOr<ServoFrameReport> SimulatedServo::Step() {
   if (finished_) return absl::FailedPreconditionError("the servo loop has already finished");
   ServoFrameReport report;
@@ -78,12 +88,8 @@ absl::StatusOr<ServoFrameReport> SimulatedServo::Step() {
     in.dt_s = world_->control_period_s();
     in.options = options_;
     absl::StatusOr<plugin::ControlOutput> out = controller_.Step(in);
-    if (!out.ok()) {
-      report.control_error = std::string(out.status().message());
-    } else if (out->chosen_target < 0 || out->chosen_target >= static_cast<int>(targets_.size())) {
-      report.control_error = Cat("controller ", controller_.info().name, " chose target ",
-                                 out->chosen_target, " of ", targets_.size());
-    } else {
+    report.control_error = ControlFailure(out, controller_, targets_.size());
+    if (report.control_error.empty()) {
       const plugin::ControllerTarget& target =
           targets_[static_cast<std::size_t>(out->chosen_target)];
       report.controlled = true;

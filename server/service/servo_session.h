@@ -61,6 +61,12 @@ struct ServoFrameReport {
   std::string note;
 };
 
+// Why a controller's Step gave no command to use ("" when it gave one): its error, or a chosen
+// target outside the `targets` it was given. Both servo paths (simulated and client cameras)
+// report it as FRAME_STATUS_CONTROL_FAILED.
+std::string ControlFailure(const absl::StatusOr<plugin::ControlOutput>& out,
+                           const plugin::ControllerHandle& controller, std::size_t targets);
+
 class SimulatedServo {
  public:
   // Targets must be non-empty. @throws std::invalid_argument as ServoWorld and for no targets.

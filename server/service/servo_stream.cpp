@@ -454,13 +454,10 @@ void ServoStream::Control(const v1::ServoFrame& frame, const HandAtFrame& hand,
   last_timestamp_s_ = frame.timestamp_s();
   has_timestamp_ = true;
   absl::StatusOr<plugin::ControlOutput> out = controller_->Step(in);
-  if (!out.ok() || out->chosen_target < 0 ||
-      out->chosen_target >= static_cast<int>(targets_.size())) {
+  if (std::string failure = ControlFailure(out, *controller_, targets_.size()); !failure.empty()) {
     // The pose stands (object_pose_in_world is set); there is no command for this frame.
     result.set_status(v1::FRAME_STATUS_CONTROL_FAILED);
-    result.set_message(out.ok() ? Cat("controller ", controller_->info().name, " chose target ",
-                                      out->chosen_target, " of ", targets_.size())
-                                : std::string(out.status().message()));
+    result.set_message(std::move(failure));
     return;
   }
   const plugin::ControllerTarget& t = targets_[static_cast<std::size_t>(out->chosen_target)];

@@ -13,25 +13,6 @@
 
 namespace graspd::vision {
 
-Image MakeImage(int width, int height, int channels, std::uint8_t fill) {
-  GRASPD_CHECK_ARG(
-      width >= 1 && width <= kMaxImageSide && height >= 1 && height <= kMaxImageSide,
-      Cat("MakeImage size ", width, "x", height, ": must be in [1, ", kMaxImageSide, "]"));
-  GRASPD_CHECK_ARG(
-      std::int64_t{width} * height <= kMaxImagePixels,
-      Cat("MakeImage size ", width, "x", height, ": at most ", kMaxImagePixels, " pixels"));
-  GRASPD_CHECK_ARG(channels == 1 || channels == 3,
-                   Cat("MakeImage channels = ", channels, ": must be 1 or 3"));
-  Image image;
-  image.width = width;
-  image.height = height;
-  image.channels = channels;
-  image.data.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) *
-                        static_cast<std::size_t>(channels),
-                    fill);
-  return image;
-}
-
 namespace {
 
 // Each side in [1, kMaxImageSide] and the area at most kMaxImagePixels, for a decoded image and
@@ -50,6 +31,21 @@ absl::Status CheckImageSides(int width, int height, std::string_view field) {
 }
 
 }  // namespace
+
+Image MakeImage(int width, int height, int channels, std::uint8_t fill) {
+  const absl::Status size = CheckImageSides(width, height, "MakeImage");
+  GRASPD_CHECK_ARG(size.ok(), std::string(size.message()));
+  GRASPD_CHECK_ARG(channels == 1 || channels == 3,
+                   Cat("MakeImage channels = ", channels, ": must be 1 or 3"));
+  Image image;
+  image.width = width;
+  image.height = height;
+  image.channels = channels;
+  image.data.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) *
+                        static_cast<std::size_t>(channels),
+                    fill);
+  return image;
+}
 
 absl::Status ValidateImage(const Image& image, std::string_view field) {
   if (absl::Status s = CheckImageSides(image.width, image.height, field); !s.ok()) return s;
